@@ -1,0 +1,95 @@
+#pragma once
+
+#include "visual_collision_learning/sim/arm_kinematics.h"
+#include "visual_collision_learning/sim/collision_world.h"
+#include "visual_collision_learning/sim/offscreen_renderer.h"
+#include "visual_collision_learning/sim/pinhole_camera.h"
+#include "visual_collision_learning/sim/scene_config.h"
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace visual_collision_learning {
+namespace sim {
+
+/// A motor command as the simulator takes it.
+struct Command {
+  enum class Mode { kRelative, kAbsolute };
+  Mode mode = Mode::kRelative;
+  std::vector<double> q;  ///< [rad]: displacement (relative) or posture (absolute)
+};
+
+/// What one command did.
+struct StepOutcome {
+  bool accepted = false;    ///< false: refused (NaN, wrong size, ...), nothing moved
+  std::string reason;       ///< why refused, or notes: clamped, blocked, stopped at contact
+  JointVector q_before = JointVector::Zero();
+  JointVector q_after = JointVector::Zero();
+  JointVector dq_commanded = JointVector::Zero();  ///< after clamping the target to the limits
+  bool clamped = false;
+  bool blocked = false;             ///< a sub-step hit an obstacle
+  bool stopped_at_contact = false;  ///< blocked, and the arm moved up to the last free sub-step
+  Contact contact;                  ///< the first contact met, when blocked
+  int substeps_checked = 0;
+};
+
+/// One rendered stereo frame. Allocate with allocate() or hand in caller-owned buffers.
+struct StereoFrame {
+  cv::Mat left_rgb;   ///< CV_8UC3
+  cv::Mat right_rgb;  ///< CV_8UC3
+  cv::Mat depth;      ///< CV_32FC1, left optical frame, metres
+  cv::Mat labels;     ///< CV_8UC1, left camera: 0 background/base, 1 link 1, 2 link 2, 10+i obstacle i
+  void allocate(int width, int height);
+};
+
+/// Label values of the ground-truth label image.
+enum Label : std::uint8_t { kLabelBackground = 0, kLabelLink1 = 1, kLabelLink2 = 2, kLabelObstacleBase = 10 };
+
+/// The simulated world: kinematics, Bullet collision checks along the commanded path, OSMesa stereo
+/// rendering. Not thread-safe: call from one thread at a time (any thread; see OffscreenRenderer).
+class Simulator {
+ public:
+  /// Validates the config (throws ConfigError naming the parameter) and builds the world.
+  explicit Simulator(const SceneConfig& config);
+  ~Simulator();
+
+  /// Moves the arm along the commanded joint path in sub-steps of at most max_substep, each checked
+  /// with Bullet. Blocked: q stays (or the last free sub-step with stop_at_contact). Never throws.
+  StepOutcome step(const Command& command);
+
+  /// Replaces the obstacles. Refuses (returns false, message says why) a placement that is invalid or
+  /// overlaps the arm's current posture; the old obstacles then stay.
+  bool setObstacles(const std::vector<Box>& obstacles, std::string* message);
+
+  /// Renders both cameras, depth and labels for the current posture.
+  void render(StereoFrame& frame);
+
+  const JointVector& q() const { return q_; }
+  ArmPoses poses() const { return kinematics_.poses(q_); }
+  const StereoRig& rig() const { return rig_; }
+  const SceneConfig& config() const { return config_; }
+  const std::vector<Box>& obstacles() const { return collision_->obstacles(); }
+  std::uint64_t framesRendered() const { return frames_rendered_; }
+
+ private:
+  std::vector<RenderBox> renderBoxes() const;
+  void addNoise(cv::Mat& rgb, std::uint64_t stream);
+  int obstacleTexture(std::size_t index);
+
+  SceneConfig config_;
+  ArmKinematics kinematics_;
+  StereoRig rig_;
+  std::unique_ptr<CollisionWorld> collision_;
+  std::unique_ptr<OffscreenRenderer> renderer_;
+  JointVector q_;
+  int texture_base_ = -1, texture_link1_ = -1, texture_link2_ = -1, texture_background_ = -1;
+  std::vector<int> obstacle_textures_;
+  std::uint64_t frames_rendered_ = 0;
+};
+
+}  // namespace sim
+}  // namespace visual_collision_learning

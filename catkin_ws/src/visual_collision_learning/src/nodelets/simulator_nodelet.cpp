@@ -1,0 +1,317 @@
+// Thin ROS face of sim::Simulator: commands in, stereo images, depth, joint states, tf, markers and
+// (for the evaluator only) ground truth out. Every message is published as a shared pointer so that
+// nodelets in the same manager receive it without serialisation or copy.
+#include "param_reader.h"
+#include "scene_params.h"
+
+#include "visual_collision_learning/GroundTruthState.h"
+#include "visual_collision_learning/MotorCommand.h"
+#include "visual_collision_learning/SetObstacles.h"
+#include "visual_collision_learning/StepResult.h"
+#include "visual_collision_learning/sim/simulator.h"
+
+#include <geometry_msgs/TransformStamped.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/JointState.h>
+#include <sensor_msgs/image_encodings.h>
+#include <std_msgs/UInt64MultiArray.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <memory>
+#include <mutex>
+
+namespace visual_collision_learning {
+
+namespace {
+
+sensor_msgs::ImagePtr makeImage(const std_msgs::Header& header, int width, int height, const std::string& encoding,
+                                int bytes_per_pixel) {
+  sensor_msgs::ImagePtr image = boost::make_shared<sensor_msgs::Image>();
+  image->header = header;
+  image->width = width;
+  image->height = height;
+  image->encoding = encoding;
+  image->is_bigendian = 0;
+  image->step = width * bytes_per_pixel;
+  image->data.resize(static_cast<std::size_t>(image->step) * height);
+  return image;
+}
+
+cv::Mat wrap(sensor_msgs::Image& image, int type) {
+  return cv::Mat(image.height, image.width, type, image.data.data(), image.step);
+}
+
+geometry_msgs::TransformStamped transform(const Eigen::Isometry3d& pose, const std::string& parent,
+                                          const std::string& child, const ros::Time& stamp) {
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = stamp;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  const geometry_msgs::Pose p = poseToMsg(pose);
+  t.transform.translation.x = p.position.x;
+  t.transform.translation.y = p.position.y;
+  t.transform.translation.z = p.position.z;
+  t.transform.rotation = p.orientation;
+  return t;
+}
+
+}  // namespace
+
+class SimulatorNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override;
+  void onCommand(const MotorCommand::ConstPtr& command);
+  bool onSetObstacles(SetObstacles::Request& request, SetObstacles::Response& response);
+  void publishFrame(const ros::Time& stamp);
+  void publishGroundTruth(const ros::Time& stamp, std::uint32_t id, const sim::StepOutcome* outcome);
+  void publishMarkers(const ros::Time& stamp);
+  sensor_msgs::CameraInfoPtr cameraInfo(const std_msgs::Header& header, bool right) const;
+
+  // Subscriptions
+  ros::Subscriber command_sub_;
+  ros::ServiceServer set_obstacles_srv_;
+
+  // Publications
+  ros::Publisher left_image_pub_, right_image_pub_, left_info_pub_, right_info_pub_, depth_pub_;
+  ros::Publisher joint_state_pub_, step_pub_, labels_pub_, truth_pub_, markers_pub_, address_pub_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
+  std::unique_ptr<tf2_ros::StaticTransformBroadcaster> static_tf_;
+  ros::WallTimer initial_frame_timer_;
+
+  // Processing state
+  std::mutex mutex_;  // one command at a time: the simulator and its OSMesa context are single-threaded
+  std::unique_ptr<sim::Simulator> sim_;
+  std::string world_frame_ = "world", left_frame_ = "stereo_left_optical", right_frame_ = "stereo_right_optical";
+  bool publish_ground_truth_ = true;
+  bool report_addresses_ = false;
+};
+
+void SimulatorNodelet::onInit() {
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+
+  sim::SceneConfig config;
+  try {
+    ParamReader params = ParamReader::fromNodeHandle(pnh);
+    params.get("world_frame", world_frame_);
+    params.get("publish_ground_truth", publish_ground_truth_);
+    params.get("report_message_addresses", report_addresses_);
+    config = readScene(params);
+    params.rejectUnknown();
+    sim_ = std::make_unique<sim::Simulator>(config);
+  } catch (const std::exception& e) {
+    // Throwing from onInit makes the manager refuse the load and carry on; nothing is left registered.
+    NODELET_FATAL("invalid parameter %s", e.what());
+    throw;
+  }
+
+  left_image_pub_ = nh.advertise<sensor_msgs::Image>("stereo/left/image_raw", 2);
+  right_image_pub_ = nh.advertise<sensor_msgs::Image>("stereo/right/image_raw", 2);
+  left_info_pub_ = nh.advertise<sensor_msgs::CameraInfo>("stereo/left/camera_info", 2);
+  right_info_pub_ = nh.advertise<sensor_msgs::CameraInfo>("stereo/right/camera_info", 2);
+  depth_pub_ = nh.advertise<sensor_msgs::Image>("stereo/depth/image_raw", 2);
+  joint_state_pub_ = nh.advertise<sensor_msgs::JointState>("joint_states", 10);
+  step_pub_ = nh.advertise<StepResult>("arm/step", 20);
+  markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+  if (publish_ground_truth_) {
+    labels_pub_ = nh.advertise<sensor_msgs::Image>("ground_truth/labels", 2);
+    truth_pub_ = nh.advertise<GroundTruthState>("ground_truth/state", 20);
+  }
+  if (report_addresses_) address_pub_ = pnh.advertise<std_msgs::UInt64MultiArray>("message_addresses", 20);
+  tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
+  static_tf_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
+
+  const sim::StereoRig& rig = sim_->rig();
+  const ros::Time now = ros::Time::now();
+  Eigen::Isometry3d right_in_left = rig.left.world_from_optical.inverse() * rig.right.world_from_optical;
+  static_tf_->sendTransform({transform(rig.left.world_from_optical, world_frame_, left_frame_, now),
+                             transform(right_in_left, left_frame_, right_frame_, now)});
+
+  command_sub_ = nh.subscribe("arm/command", 20, &SimulatorNodelet::onCommand, this);
+  set_obstacles_srv_ = nh.advertiseService("sim/set_obstacles", &SimulatorNodelet::onSetObstacles, this);
+
+  // A first frame shortly after start, so that rviz and image viewers show the scene before any command.
+  initial_frame_timer_ = nh.createWallTimer(ros::WallDuration(0.5), [this](const ros::WallTimerEvent&) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::Time stamp = ros::Time::now();
+    publishFrame(stamp);
+    publishGroundTruth(stamp, 0, nullptr);
+    publishMarkers(stamp);
+  }, true);
+  NODELET_INFO("simulator ready: %dx%d stereo, baseline %.3f m, %zu obstacle(s), q = (%.3f, %.3f) rad",
+               config.camera.width, config.camera.height, config.camera.baseline, sim_->obstacles().size(),
+               sim_->q()[0], sim_->q()[1]);
+}
+
+sensor_msgs::CameraInfoPtr SimulatorNodelet::cameraInfo(const std_msgs::Header& header, bool right) const {
+  const sim::PinholeCamera& c = sim_->rig().left;
+  sensor_msgs::CameraInfoPtr info = boost::make_shared<sensor_msgs::CameraInfo>();
+  info->header = header;
+  info->width = c.width;
+  info->height = c.height;
+  info->distortion_model = "plumb_bob";
+  info->D.assign(5, 0.0);
+  info->K = {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1};
+  info->R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  // The ROS stereo convention: the right projection carries Tx = -fx * baseline.
+  info->P = {c.fx, 0, c.cx, right ? -c.fx * sim_->rig().baseline : 0.0, 0, c.fy, c.cy, 0, 0, 0, 1, 0};
+  return info;
+}
+
+void SimulatorNodelet::publishFrame(const ros::Time& stamp) {
+  const int w = sim_->rig().left.width, h = sim_->rig().left.height;
+  std_msgs::Header header;
+  header.stamp = stamp;
+  header.frame_id = left_frame_;
+  sensor_msgs::ImagePtr left = makeImage(header, w, h, sensor_msgs::image_encodings::RGB8, 3);
+  sensor_msgs::ImagePtr right = makeImage(header, w, h, sensor_msgs::image_encodings::RGB8, 3);
+  sensor_msgs::ImagePtr depth = makeImage(header, w, h, sensor_msgs::image_encodings::TYPE_32FC1, 4);
+  sensor_msgs::ImagePtr labels = makeImage(header, w, h, sensor_msgs::image_encodings::MONO8, 1);
+  // Render straight into the message buffers.
+  sim::StereoFrame frame;
+  frame.left_rgb = wrap(*left, CV_8UC3);
+  frame.right_rgb = wrap(*right, CV_8UC3);
+  frame.depth = wrap(*depth, CV_32FC1);
+  frame.labels = wrap(*labels, CV_8UC1);
+  sim_->render(frame);
+
+  const sim::JointVector& q = sim_->q();
+  sensor_msgs::JointStatePtr joints = boost::make_shared<sensor_msgs::JointState>();
+  joints->header.stamp = stamp;
+  joints->name = {"joint1", "joint2"};
+  joints->position = {q[0], q[1]};
+
+  const sim::ArmPoses poses = sim_->poses();
+  tf_->sendTransform({transform(poses.link1, world_frame_, "link1", stamp),
+                      transform(poses.link1.inverse() * poses.link2, "link1", "link2", stamp),
+                      transform(poses.link2.inverse() * poses.tool, "link2", "tool", stamp)});
+
+  left_image_pub_.publish(sensor_msgs::ImageConstPtr(left));
+  right_image_pub_.publish(sensor_msgs::ImageConstPtr(right));
+  left_info_pub_.publish(sensor_msgs::CameraInfoConstPtr(cameraInfo(header, false)));
+  right_info_pub_.publish(sensor_msgs::CameraInfoConstPtr(cameraInfo(header, true)));
+  depth_pub_.publish(sensor_msgs::ImageConstPtr(depth));
+  if (publish_ground_truth_) labels_pub_.publish(sensor_msgs::ImageConstPtr(labels));
+  joint_state_pub_.publish(sensor_msgs::JointStateConstPtr(joints));
+  if (report_addresses_) {
+    // Diagnostic for the zero-copy test: where the published images live in this process.
+    std_msgs::UInt64MultiArrayPtr a = boost::make_shared<std_msgs::UInt64MultiArray>();
+    a->data = {reinterpret_cast<std::uint64_t>(left.get()), reinterpret_cast<std::uint64_t>(depth.get())};
+    address_pub_.publish(std_msgs::UInt64MultiArrayConstPtr(a));
+  }
+}
+
+void SimulatorNodelet::publishGroundTruth(const ros::Time& stamp, std::uint32_t id, const sim::StepOutcome* outcome) {
+  if (!publish_ground_truth_) return;
+  GroundTruthStatePtr s = boost::make_shared<GroundTruthState>();
+  s->header.stamp = stamp;
+  s->header.frame_id = world_frame_;
+  s->id = id;
+  if (outcome && outcome->blocked) {
+    s->blocked = true;
+    s->stopped_at_contact = outcome->stopped_at_contact;
+    s->contact_point.x = outcome->contact.point.x();
+    s->contact_point.y = outcome->contact.point.y();
+    s->contact_point.z = outcome->contact.point.z();
+    s->contact_link = outcome->contact.link == 0 ? "link1" : "link2";
+    s->contact_obstacle = sim_->obstacles()[outcome->contact.obstacle].name;
+  }
+  s->q = {sim_->q()[0], sim_->q()[1]};
+  const sim::ArmPoses poses = sim_->poses();
+  s->link1_pose = poseToMsg(poses.link1);
+  s->link2_pose = poseToMsg(poses.link2);
+  s->tool_pose = poseToMsg(poses.tool);
+  s->left_camera_pose = poseToMsg(sim_->rig().left.world_from_optical);
+  s->right_camera_pose = poseToMsg(sim_->rig().right.world_from_optical);
+  truth_pub_.publish(GroundTruthStateConstPtr(s));
+}
+
+void SimulatorNodelet::publishMarkers(const ros::Time& stamp) {
+  visualization_msgs::MarkerArrayPtr array = boost::make_shared<visualization_msgs::MarkerArray>();
+  visualization_msgs::Marker clear;
+  clear.action = visualization_msgs::Marker::DELETEALL;
+  array->markers.push_back(clear);
+  auto cube = [&](const std::string& ns, int id, const Eigen::Isometry3d& pose, const Eigen::Vector3d& size,
+                  float r, float g, float b) {
+    visualization_msgs::Marker m;
+    m.header.stamp = stamp;
+    m.header.frame_id = world_frame_;
+    m.ns = ns;
+    m.id = id;
+    m.type = visualization_msgs::Marker::CUBE;
+    m.action = visualization_msgs::Marker::ADD;
+    m.pose = poseToMsg(pose);
+    m.scale.x = size.x();
+    m.scale.y = size.y();
+    m.scale.z = size.z();
+    m.color.r = r;
+    m.color.g = g;
+    m.color.b = b;
+    m.color.a = 0.9f;
+    array->markers.push_back(m);
+  };
+  const sim::ArmKinematics kinematics(sim_->config().arm);
+  for (int i = 0; i < 2; ++i) {
+    cube("links", i, kinematics.linkBoxPose(sim_->q(), i), kinematics.linkBoxSize(i), 0.2f, 0.4f + 0.3f * i, 0.9f);
+  }
+  const std::vector<sim::Box>& obstacles = sim_->obstacles();
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    cube("obstacles", static_cast<int>(i), obstacles[i].pose, obstacles[i].size, 0.9f, 0.3f, 0.2f);
+  }
+  markers_pub_.publish(visualization_msgs::MarkerArrayConstPtr(array));
+}
+
+void SimulatorNodelet::onCommand(const MotorCommand::ConstPtr& command) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  sim::Command c;
+  c.q = command->q;
+  StepResultPtr result = boost::make_shared<StepResult>();
+  result->id = command->id;
+  sim::StepOutcome outcome;
+  if (command->mode != MotorCommand::RELATIVE && command->mode != MotorCommand::ABSOLUTE) {
+    outcome.q_before = outcome.q_after = sim_->q();
+    outcome.reason = "unknown mode " + std::to_string(command->mode) + " (0 RELATIVE, 1 ABSOLUTE)";
+  } else {
+    c.mode = command->mode == MotorCommand::RELATIVE ? sim::Command::Mode::kRelative : sim::Command::Mode::kAbsolute;
+    outcome = sim_->step(c);
+  }
+  if (!outcome.accepted) NODELET_WARN_THROTTLE(1.0, "command %u refused: %s", command->id, outcome.reason.c_str());
+
+  const ros::Time stamp = ros::Time::now();
+  publishFrame(stamp);
+  publishGroundTruth(stamp, command->id, &outcome);
+  publishMarkers(stamp);
+  result->header.stamp = stamp;
+  result->header.frame_id = left_frame_;
+  result->accepted = outcome.accepted;
+  result->reason = outcome.reason;
+  result->q_before = {outcome.q_before[0], outcome.q_before[1]};
+  result->q_after = {outcome.q_after[0], outcome.q_after[1]};
+  result->dq_commanded = {outcome.dq_commanded[0], outcome.dq_commanded[1]};
+  step_pub_.publish(StepResultConstPtr(result));
+}
+
+bool SimulatorNodelet::onSetObstacles(SetObstacles::Request& request, SetObstacles::Response& response) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<sim::Box> boxes;
+  for (std::size_t i = 0; i < request.obstacles.size(); ++i) {
+    boxes.push_back(boxFromMsg(request.obstacles[i]));
+    if (boxes.back().name.empty()) boxes.back().name = "obstacle" + std::to_string(i);
+  }
+  response.success = sim_->setObstacles(boxes, &response.message);
+  if (!response.success) NODELET_WARN("sim/set_obstacles refused: %s", response.message.c_str());
+  const ros::Time stamp = ros::Time::now();
+  publishFrame(stamp);
+  publishMarkers(stamp);
+  return true;
+}
+
+}  // namespace visual_collision_learning
+
+PLUGINLIB_EXPORT_CLASS(visual_collision_learning::SimulatorNodelet, nodelet::Nodelet)
