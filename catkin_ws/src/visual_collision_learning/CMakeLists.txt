@@ -47,6 +47,7 @@ add_library(${PROJECT_NAME}_core
   src/sim/texture_generator.cpp
   src/sim/offscreen_renderer.cpp
   src/sim/simulator.cpp
+  # vision module (issue 3) sources go here
 )
 target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBS} ${BULLET_LIBRARIES} ${OSMESA_LIBRARIES})
 
@@ -82,6 +83,8 @@ if(CATKIN_ENABLE_TESTING)
     test/sim/scene_config_test.cpp)
   target_link_libraries(${PROJECT_NAME}_sim_test ${PROJECT_NAME}_core)
 
+  # vision module (issue 3) gtests go here
+
   # A probe nodelet loaded next to the simulator in the integration tests.
   add_library(${PROJECT_NAME}_test_nodelets test/rostest/zero_copy_probe_nodelet.cpp)
   add_dependencies(${PROJECT_NAME}_test_nodelets ${PROJECT_NAME}_generate_messages_cpp)
@@ -99,4 +102,5 @@ find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(${PROJECT_NAME}_sim_bench bench/sim_bench.cpp)
   target_link_libraries(${PROJECT_NAME}_sim_bench ${PROJECT_NAME}_core benchmark::benchmark)
+  # vision module (issue 3) benchmarks go here
 endif()

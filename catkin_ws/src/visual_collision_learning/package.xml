@@ -46,5 +46,7 @@
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+    <!-- built only with tests: a probe used by test/rostest/simulator_topics.test -->
+    <nodelet plugin="${prefix}/test/rostest/test_nodelet_plugins.xml"/>
   </export>
 </package>

@@ -23,6 +23,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <deque>
 #include <memory>
 #include <mutex>
 
@@ -90,6 +91,9 @@ class SimulatorNodelet : public nodelet::Nodelet {
   std::string world_frame_ = "world", left_frame_ = "stereo_left_optical", right_frame_ = "stereo_right_optical";
   bool publish_ground_truth_ = true;
   bool report_addresses_ = false;
+  // With report_message_addresses, the last few images stay alive so that a copy made by a subscriber
+  // can never be allocated at the address of an original (which would fake a zero-copy hit).
+  std::deque<sensor_msgs::ImageConstPtr> recent_images_;
 };
 
 void SimulatorNodelet::onInit() {
@@ -204,6 +208,9 @@ void SimulatorNodelet::publishFrame(const ros::Time& stamp) {
     std_msgs::UInt64MultiArrayPtr a = boost::make_shared<std_msgs::UInt64MultiArray>();
     a->data = {reinterpret_cast<std::uint64_t>(left.get()), reinterpret_cast<std::uint64_t>(depth.get())};
     address_pub_.publish(std_msgs::UInt64MultiArrayConstPtr(a));
+    recent_images_.push_back(left);
+    recent_images_.push_back(depth);
+    while (recent_images_.size() > 8) recent_images_.pop_front();
   }
 }
 

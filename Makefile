@@ -1,0 +1,53 @@
+# One-command set-up and runs for visual_collision_learning (Debian 12's ROS 1 in /usr, or Ubuntu 20.04
+# with /opt/ros/noetic). Every target installs what is missing first.
+SHELL := /bin/bash
+.SHELLFLAGS := -eo pipefail -c
+.DEFAULT_GOAL := demo
+
+WS       := $(CURDIR)/catkin_ws
+PKG      := visual_collision_learning
+RESULTS  ?= $(CURDIR)/results/latest
+JOBS     ?= 2
+ROS_PORT ?= 11411
+# catkin needs /usr/bin/python3 (with catkin_pkg) even when another python3 comes first on PATH.
+ROS_ENV  := export PATH=/usr/bin:$$PATH; \
+            if [ -f /opt/ros/noetic/setup.bash ]; then source /opt/ros/noetic/setup.bash; fi;
+DEVEL    := $(ROS_ENV) source $(WS)/devel/setup.bash;
+CMAKE_ARGS := -DCMAKE_BUILD_TYPE=Release \
+              $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+
+.PHONY: deps build demo test bench lint clean
+
+deps:
+	@bash tools/install_deps.sh
+
+build: deps
+	@$(ROS_ENV) cd $(WS) && catkin_make $(CMAKE_ARGS) -j$(JOBS) | grep -v -E '^(\[ *[0-9]+%\] (Built target|Generating)|make\[[0-9]\]: )' || \
+	  { echo "build failed"; exit 1; }
+
+# Until the experiment driver lands, the demo runs the simulator headless through a scripted sweep.
+demo: build
+	@mkdir -p $(RESULTS)
+	@$(DEVEL) export ROS_MASTER_URI=http://localhost:$(ROS_PORT); \
+	  roslaunch -p $(ROS_PORT) --screen $(PKG) sim_demo.launch results_dir:=$(RESULTS)
+	@test -s $(RESULTS)/summary.json || { echo "demo: no summary written to $(RESULTS)"; exit 1; }
+	@cat $(RESULTS)/summary.md
+
+test: build
+	@rm -rf $(WS)/build/test_results
+	@$(DEVEL) cd $(WS) && catkin_make $(CMAKE_ARGS) -j$(JOBS) tests > $(WS)/build/tests_build.log 2>&1 || \
+	  { tail -50 $(WS)/build/tests_build.log; echo "0 passed, 1 failed"; exit 1; }
+	@$(DEVEL) cd $(WS) && catkin_make $(CMAKE_ARGS) -j1 run_tests 2>&1 | tee $(WS)/build/run_tests.log | \
+	  grep -E '^\[ *(RUN|OK|FAILED|PASSED) |^\[ROSTEST\]|^(SUMMARY|RESULT|FAILURE|ERROR)|^ \* ' || true
+	@lint_rc=0; $(ROS_ENV) cd $(WS)/src && catkin_lint -W2 --strict $(PKG) || lint_rc=$$?; \
+	  /usr/bin/python3 $(CURDIR)/tools/count_test_results.py $(WS)/build/test_results --check catkin_lint=$$lint_rc
+
+# The benchmarks are built with the workspace; run each one.
+bench: build
+	@for b in $(WS)/devel/lib/$(PKG)/*_bench; do echo "== $$(basename $$b)"; $$b --benchmark_counters_tabular=true; done
+
+lint: deps
+	@$(ROS_ENV) cd $(WS)/src && catkin_lint -W2 $(PKG)
+
+clean:
+	rm -rf $(WS)/build $(WS)/devel

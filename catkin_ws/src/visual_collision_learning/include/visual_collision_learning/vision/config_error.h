@@ -1,0 +1,22 @@
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace visual_collision_learning {
+namespace vision {
+
+/// A vision parameter is out of its allowed range. what() reads "<parameter>: <problem>", e.g.
+/// "matching.ratio: must be in (0, 1], got 1.5"; parameter() gives the name alone.
+class ConfigError : public std::invalid_argument {
+ public:
+  ConfigError(const std::string& parameter, const std::string& problem)
+      : std::invalid_argument(parameter + ": " + problem), parameter_(parameter) {}
+  const std::string& parameter() const { return parameter_; }
+
+ private:
+  std::string parameter_;
+};
+
+}  // namespace vision
+}  // namespace visual_collision_learning

@@ -1,0 +1,67 @@
+#pragma once
+
+#include "visual_collision_learning/vision/feature_set.h"
+
+#include <opencv2/core.hpp>
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace visual_collision_learning {
+namespace vision {
+
+/// A noise store file could not be read: what() names the file and what is wrong with it.
+class NoiseStoreFileError : public std::runtime_error {
+ public:
+  NoiseStoreFileError(const std::string& path, const std::string& problem)
+      : std::runtime_error("noise feature store '" + path + "': " + problem), path_(path) {}
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+/// The descriptors (and keypoints) of features that failed to match during body detection, the red
+/// circles of the paper's Fig. 2 (§3.3): later, features that emerge at a collision are compared with
+/// these and discarded as noise when close to one.
+///
+/// File format (little-endian), version 1:
+///   "VCLNOISE" (8 bytes), uint32 version, uint32 descriptor size (128), uint64 count,
+///   count records of {float x, y, size, angle, response; int32 octave; float descriptor[128]},
+///   uint64 FNV-1a checksum of all preceding bytes.
+class NoiseFeatureStore {
+ public:
+  NoiseFeatureStore();
+
+  /// Appends features[indices[k]] for every k. Throws std::invalid_argument (adding nothing) when the
+  /// set is malformed or an index is out of range.
+  void add(const FeatureSet& features, const std::vector<int>& indices);
+  void clear();
+
+  std::size_t size() const { return keypoints_.size(); }
+  bool empty() const { return keypoints_.empty(); }
+  const std::vector<Keypoint>& keypoints() const { return keypoints_; }
+  const cv::Mat& descriptors() const { return descriptors_; }  ///< size() x 128, CV_32F
+
+  /// Euclidean distance from `descriptor` (1 x 128 CV_32F) to the nearest stored descriptor; +infinity
+  /// when the store is empty. Linear scan, O(size()). @throws std::invalid_argument on a bad shape/type.
+  double nearestDistance(const cv::Mat& descriptor) const;
+  /// True when some stored descriptor lies at distance < threshold (descriptor units). Stops at the first.
+  bool isNoise(const cv::Mat& descriptor, double threshold) const;
+
+  /// Writes to "<path>.tmp.<pid>" in the same directory, flushes and fsyncs it, then renames it over
+  /// `path`, so a crash leaves either the old file or the new one. @throws std::runtime_error on failure.
+  void save(const std::string& path) const;
+  /// Reads a file written by save(). Never writes to it.
+  /// @throws NoiseStoreFileError when it is missing, truncated, of another format/version, or corrupt.
+  static NoiseFeatureStore load(const std::string& path);
+
+ private:
+  std::vector<Keypoint> keypoints_;
+  cv::Mat descriptors_;
+};
+
+}  // namespace vision
+}  // namespace visual_collision_learning

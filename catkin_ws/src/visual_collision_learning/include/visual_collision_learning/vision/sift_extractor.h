@@ -1,0 +1,50 @@
+#pragma once
+
+#include "visual_collision_learning/vision/feature_set.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+
+namespace visual_collision_learning {
+namespace vision {
+
+/// Parameters of cv::SIFT::create plus an optional region of interest.
+struct SiftParams {
+  int nfeatures = 0;                 ///< keep the n best keypoints by response; 0 keeps all; >= 0
+  int n_octave_layers = 3;           ///< layers per octave (Lowe: 3); in [1, 8]
+  double contrast_threshold = 0.04;  ///< DoG contrast threshold (OpenCV divides it by n_octave_layers); in (0, 1)
+  double edge_threshold = 10.0;      ///< principal-curvature ratio limit; > 1
+  double sigma = 1.6;                ///< Gaussian sigma of octave 0 [pixels]; in (0, 10]
+  /// Detect only inside this rectangle [pixels]; an empty rectangle (the default) means the whole image.
+  /// It must lie inside the image (checked per frame). Returned coordinates are full-image coordinates.
+  cv::Rect roi;
+
+  /// Throws ConfigError naming the first field out of range (the ROI is checked against the image in extract()).
+  void validate() const;
+};
+
+/// SIFT detection and description of one frame (run once per frame; everything later consumes the
+/// FeatureSet). Not thread-safe: use one extractor per thread.
+class SiftExtractor {
+ public:
+  /// @throws ConfigError when params are out of range.
+  explicit SiftExtractor(const SiftParams& params = SiftParams());
+
+  /// Detects keypoints and computes descriptors.
+  /// @param image 8-bit mono (CV_8UC1), RGB (CV_8UC3, channel order R, G, B as in sensor_msgs rgb8) or
+  ///        RGBA (CV_8UC4).
+  /// @return keypoints in full-image coordinates [pixels] and an N x 128 CV_32F descriptor matrix
+  ///         (0 x 128 when nothing is found).
+  /// @throws std::invalid_argument when the image is empty, of an unsupported type, or when the ROI does
+  ///         not lie inside it; the message says which.
+  FeatureSet extract(const cv::Mat& image);
+
+  const SiftParams& params() const { return params_; }
+
+ private:
+  SiftParams params_;
+  cv::Ptr<cv::SIFT> sift_;
+};
+
+}  // namespace vision
+}  // namespace visual_collision_learning

@@ -1,0 +1,20 @@
+<launch>
+  <!-- The simulator alone: a Bullet + OSMesa stereo world of the 2-link arm. -->
+  <arg name="scene" default="$(find visual_collision_learning)/config/scenes/default.yaml"/>
+  <arg name="rviz" default="false"/>
+  <arg name="manager" default="vcl_manager"/>
+  <arg name="start_manager" default="true" doc="false: load into an existing manager named $(arg manager)"/>
+  <arg name="stop_at_contact" default="false"/>
+
+  <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager"
+        output="screen" required="true"/>
+  <!-- no bond: Debian's nodelet manager can abort on bond teardown at shutdown (nodelet_core#99) -->
+  <node pkg="nodelet" type="nodelet" name="simulator"
+        args="load visual_collision_learning/Simulator $(arg manager) --no-bond" output="screen">
+    <rosparam command="load" file="$(arg scene)"/>
+    <param name="simulation/stop_at_contact" value="$(arg stop_at_contact)"/>
+  </node>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find visual_collision_learning)/config/vcl.rviz"/>
+</launch>

@@ -1,0 +1,87 @@
+#include "visual_collision_learning/vision/sift_extractor.h"
+
+#include "visual_collision_learning/vision/config_error.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <sstream>
+#include <stdexcept>
+
+namespace visual_collision_learning {
+namespace vision {
+
+namespace {
+
+template <typename T>
+std::string got(const std::string& range, T value) {
+  std::ostringstream s;
+  s << "must be " << range << ", got " << value;
+  return s.str();
+}
+
+}  // namespace
+
+void SiftParams::validate() const {
+  if (nfeatures < 0) throw ConfigError("sift.nfeatures", got(">= 0", nfeatures));
+  if (n_octave_layers < 1 || n_octave_layers > 8) throw ConfigError("sift.n_octave_layers", got("in [1, 8]", n_octave_layers));
+  if (!(contrast_threshold > 0.0 && contrast_threshold < 1.0)) {
+    throw ConfigError("sift.contrast_threshold", got("in (0, 1)", contrast_threshold));
+  }
+  if (!(edge_threshold > 1.0 && edge_threshold < 1e6)) throw ConfigError("sift.edge_threshold", got("in (1, 1e6)", edge_threshold));
+  if (!(sigma > 0.0 && sigma <= 10.0)) throw ConfigError("sift.sigma", got("in (0, 10]", sigma));
+  if (roi.width < 0 || roi.height < 0 || roi.x < 0 || roi.y < 0) {
+    std::ostringstream s;
+    s << "must have x, y, width, height >= 0, got " << roi;
+    throw ConfigError("sift.roi", s.str());
+  }
+}
+
+SiftExtractor::SiftExtractor(const SiftParams& params) : params_(params) {
+  params_.validate();
+  sift_ = cv::SIFT::create(params_.nfeatures, params_.n_octave_layers, params_.contrast_threshold,
+                           params_.edge_threshold, params_.sigma);
+}
+
+FeatureSet SiftExtractor::extract(const cv::Mat& image) {
+  if (image.empty()) throw std::invalid_argument("SiftExtractor::extract: the input image is empty (0 x 0 pixels)");
+  if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3 && image.channels() != 4)) {
+    std::ostringstream s;
+    s << "SiftExtractor::extract: unsupported image type " << image.type() << " (" << image.channels()
+      << " channels, depth " << image.depth() << "); expected CV_8UC1 mono, CV_8UC3 RGB or CV_8UC4 RGBA";
+    throw std::invalid_argument(s.str());
+  }
+  cv::Rect roi(0, 0, image.cols, image.rows);
+  if (!params_.roi.empty()) {
+    if ((params_.roi & roi) != params_.roi) {
+      std::ostringstream s;
+      s << "SiftExtractor::extract: sift.roi " << params_.roi << " does not lie inside the " << image.cols << " x "
+        << image.rows << " image";
+      throw std::invalid_argument(s.str());
+    }
+    roi = params_.roi;
+  }
+
+  cv::Mat gray;
+  const cv::Mat view = image(roi);
+  if (image.channels() == 3) {
+    cv::cvtColor(view, gray, cv::COLOR_RGB2GRAY);
+  } else if (image.channels() == 4) {
+    cv::cvtColor(view, gray, cv::COLOR_RGBA2GRAY);
+  } else {
+    gray = view;
+  }
+
+  std::vector<cv::KeyPoint> cv_keypoints;
+  FeatureSet out;
+  sift_->detectAndCompute(gray, cv::noArray(), cv_keypoints, out.descriptors);
+  out.keypoints = fromCvKeypoints(cv_keypoints);
+  for (Keypoint& k : out.keypoints) {
+    k.x += static_cast<float>(roi.x);
+    k.y += static_cast<float>(roi.y);
+  }
+  if (out.descriptors.empty()) out.descriptors.create(0, kDescriptorSize, CV_32F);
+  return out;
+}
+
+}  // namespace vision
+}  // namespace visual_collision_learning

@@ -1,0 +1,74 @@
+#!/usr/bin/python3
+"""Broken scene parameters make the Simulator's load fail with a message naming the parameter, while the
+manager keeps running and still loads a good simulator afterwards."""
+import unittest
+
+import rospy
+import rosparam
+import rostest
+from nodelet.srv import NodeletList, NodeletLoad
+
+MANAGER = '/vcl_manager'
+
+# (name, parameter overrides on top of the default scene, text the error must contain)
+CASES = [
+    ('negative_link', {'arm/link_length': [-0.3, 0.25]}, 'arm.link_length[0]'),
+    ('empty_range', {'arm/q_max': [0.0, 2.6]}, 'arm.q_max[0]'),
+    ('nan_focal', {'camera/fx': float('nan')}, 'camera.fx'),
+    ('unknown_key', {'arm/link_lenght': [0.3, 0.25]}, 'link_lenght'),
+    ('camera_away', {'camera/look_at': [0.12, 0.17, 2.0]}, 'camera'),
+    ('zero_obstacle', {'obstacles': [{'name': 'flat', 'position': [0.5, 0.5, 0.0], 'size': [0.1, 0.0, 0.1]}]},
+     'obstacles[0].size[1]'),
+    ('wrong_type', {'camera/width': 'wide'}, 'camera/width'),
+]
+
+
+class BadParamsTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('test_bad_params')
+        rospy.wait_for_service(MANAGER + '/load_nodelet', 30)
+        cls.load = rospy.ServiceProxy(MANAGER + '/load_nodelet', NodeletLoad)
+        cls.list = rospy.ServiceProxy(MANAGER + '/list', NodeletList)
+        scene_file = rospy.get_param('~default_scene')
+        cls.scene = rosparam.load_file(scene_file)[0][0]
+
+    def load_with(self, name, overrides):
+        ns = '/' + name
+        rospy.set_param(ns, self.scene)
+        for key, value in overrides.items():
+            rospy.set_param(ns + '/' + key, value)
+        return self.load(name=ns, type='visual_collision_learning/Simulator', remap_source_args=[],
+                         remap_target_args=[], my_argv=[], bond_id='')
+
+    def test_each_bad_scene_fails_the_load_and_the_manager_survives(self):
+        for name, overrides, _ in CASES:
+            res = self.load_with(name, overrides)
+            self.assertFalse(res.success, '%s: load succeeded with a broken scene' % name)
+            names = self.list().nodelets  # the manager still answers
+            self.assertNotIn('/' + name, names)
+        good = self.load_with('good_simulator', {})
+        self.assertTrue(good.success, 'a valid scene did not load after the failures')
+        self.assertIn('/good_simulator', self.list().nodelets)
+
+    def test_error_names_the_parameter(self):
+        # The nodelet logs the ConfigError/ParamError text at FATAL level; read it back from /rosout_agg.
+        from rosgraph_msgs.msg import Log
+        seen = []
+        sub = rospy.Subscriber('/rosout_agg', Log, lambda m: seen.append(m.msg), queue_size=100)
+        deadline = rospy.get_time() + 10  # the subscription must connect before the logs are produced
+        while sub.get_num_connections() == 0 and rospy.get_time() < deadline:
+            rospy.sleep(0.05)
+        for name, overrides, text in CASES:
+            self.load_with(name + '_log', overrides)
+        deadline = rospy.get_time() + 10
+        missing = [t for _, _, t in CASES]
+        while missing and rospy.get_time() < deadline:
+            missing = [t for t in missing if not any(t in m for m in seen)]
+            rospy.sleep(0.1)
+        sub.unregister()
+        self.assertEqual(missing, [], 'errors that did not name their parameter; log was: %s' % seen[-20:])
+
+
+if __name__ == '__main__':
+    rostest.rosrun('visual_collision_learning', 'simulator_bad_params', BadParamsTest)
