@@ -13,7 +13,7 @@ ROS_PORT ?= 11411
 ROS_ENV  := export PATH=/usr/bin:$$PATH; \
             if [ -f /opt/ros/noetic/setup.bash ]; then source /opt/ros/noetic/setup.bash; fi;
 DEVEL    := $(ROS_ENV) source $(WS)/devel/setup.bash;
-CMAKE_ARGS := -DCMAKE_BUILD_TYPE=Release \
+CMAKE_ARGS := -DCMAKE_BUILD_TYPE=Release -DCATKIN_ENABLE_TESTING=ON \
               $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 
 .PHONY: deps build demo test bench lint clean
