@@ -5,4 +5,25 @@
     <description>Bullet collision world of a 2-link arm and box obstacles, rendered offscreen
       by OSMesa as a stereo pair with depth and ground-truth labels.</description>
   </class>
+  <class name="visual_collision_learning/FeatureExtractor"
+         type="visual_collision_learning::FeatureExtractorNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>OpenCV SIFT once per frame of stereo/left/image_raw, published as a FeatureFrame.</description>
+  </class>
+  <class name="visual_collision_learning/BodyDetector"
+         type="visual_collision_learning::BodyDetectorNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>Pairs features before and after each small command, matches them, clusters [v; p] by mean
+      shift and publishes the cluster that moved most as the body (paper Sec. 3.1).</description>
+  </class>
+  <class name="visual_collision_learning/ExperimentDriver"
+         type="visual_collision_learning::ExperimentDriverNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>Runs the experiment's phases: sends motor commands and waits for the learners.</description>
+  </class>
+  <class name="visual_collision_learning/Evaluator"
+         type="visual_collision_learning::EvaluatorNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>The only reader of ground_truth/: judges the learners and writes metrics.json.</description>
+  </class>
 </library>

@@ -101,7 +101,9 @@ StepOutcome Simulator::step(const Command& command) {
   const int substeps = std::max(1, static_cast<int>(std::ceil(longest / config_.max_substep - 1e-9)));
   JointVector last_free = q_;
   for (int k = 1; k <= substeps; ++k) {
-    const JointVector qk = q_ + out.dq_commanded * (static_cast<double>(k) / substeps);
+    // The last sub-step is the target itself: q + (target - q) may round 1 ulp outside the joint limits.
+    const JointVector qk =
+        k == substeps ? target : JointVector(q_ + out.dq_commanded * (static_cast<double>(k) / substeps));
     ++out.substeps_checked;
     const Contact contact = collision_->check(qk);
     if (contact.in_contact) {

@@ -10,25 +10,16 @@
 namespace visual_collision_learning {
 namespace vision {
 
-namespace {
-
-template <typename T>
-std::string got(const std::string& range, T value) {
-  std::ostringstream s;
-  s << "must be " << range << ", got " << value;
-  return s.str();
-}
-
-}  // namespace
-
 void SiftParams::validate() const {
-  if (nfeatures < 0) throw ConfigError("sift.nfeatures", got(">= 0", nfeatures));
-  if (n_octave_layers < 1 || n_octave_layers > 8) throw ConfigError("sift.n_octave_layers", got("in [1, 8]", n_octave_layers));
+  if (nfeatures < 0) throw ConfigError("sift.nfeatures", mustBe(">= 0", nfeatures));
+  if (n_octave_layers < 1 || n_octave_layers > 8)
+    throw ConfigError("sift.n_octave_layers", mustBe("in [1, 8]", n_octave_layers));
   if (!(contrast_threshold > 0.0 && contrast_threshold < 1.0)) {
-    throw ConfigError("sift.contrast_threshold", got("in (0, 1)", contrast_threshold));
+    throw ConfigError("sift.contrast_threshold", mustBe("in (0, 1)", contrast_threshold));
   }
-  if (!(edge_threshold > 1.0 && edge_threshold < 1e6)) throw ConfigError("sift.edge_threshold", got("in (1, 1e6)", edge_threshold));
-  if (!(sigma > 0.0 && sigma <= 10.0)) throw ConfigError("sift.sigma", got("in (0, 10]", sigma));
+  if (!(edge_threshold > 1.0 && edge_threshold < 1e6))
+    throw ConfigError("sift.edge_threshold", mustBe("in (1, 1e6)", edge_threshold));
+  if (!(sigma > 0.0 && sigma <= 10.0)) throw ConfigError("sift.sigma", mustBe("in (0, 10]", sigma));
   if (roi.width < 0 || roi.height < 0 || roi.x < 0 || roi.y < 0) {
     std::ostringstream s;
     s << "must have x, y, width, height >= 0, got " << roi;

@@ -38,24 +38,27 @@ class BadParamsTest(unittest.TestCase):
         rospy.set_param(ns, self.scene)
         for key, value in overrides.items():
             rospy.set_param(ns + '/' + key, value)
-        return self.load(name=ns, type='visual_collision_learning/Simulator', remap_source_args=[],
-                         remap_target_args=[], my_argv=[], bond_id='')
+        try:
+            return self.load(name=ns, type='visual_collision_learning/Simulator', remap_source_args=[],
+                             remap_target_args=[], my_argv=[], bond_id='').success
+        except rospy.ServiceException:
+            # Debian's manager rethrows the nodelet's exception after unregistering it: the load failed.
+            return False
 
     def test_each_bad_scene_fails_the_load_and_the_manager_survives(self):
         for name, overrides, _ in CASES:
-            res = self.load_with(name, overrides)
-            self.assertFalse(res.success, '%s: load succeeded with a broken scene' % name)
+            self.assertFalse(self.load_with(name, overrides), '%s: load succeeded with a broken scene' % name)
             names = self.list().nodelets  # the manager still answers
             self.assertNotIn('/' + name, names)
-        good = self.load_with('good_simulator', {})
-        self.assertTrue(good.success, 'a valid scene did not load after the failures')
+        self.assertTrue(self.load_with('good_simulator', {}), 'a valid scene did not load after the failures')
         self.assertIn('/good_simulator', self.list().nodelets)
 
     def test_error_names_the_parameter(self):
-        # The nodelet logs the ConfigError/ParamError text at FATAL level; read it back from /rosout_agg.
+        # The nodelet logs the ConfigError/ParamError text at FATAL level; read it back from /rosout (rostest
+        # starts no rosout node, so there is no /rosout_agg).
         from rosgraph_msgs.msg import Log
         seen = []
-        sub = rospy.Subscriber('/rosout_agg', Log, lambda m: seen.append(m.msg), queue_size=100)
+        sub = rospy.Subscriber('/rosout', Log, lambda m: seen.append(m.msg), queue_size=100)
         deadline = rospy.get_time() + 10  # the subscription must connect before the logs are produced
         while sub.get_num_connections() == 0 and rospy.get_time() < deadline:
             rospy.sleep(0.05)
@@ -67,7 +70,8 @@ class BadParamsTest(unittest.TestCase):
             missing = [t for t in missing if not any(t in m for m in seen)]
             rospy.sleep(0.1)
         sub.unregister()
-        self.assertEqual(missing, [], 'errors that did not name their parameter; log was: %s' % seen[-20:])
+        self.assertFalse(missing, 'errors that did not name their parameter: %s; %d log lines, last: %s' %
+                         (missing, len(seen), seen[-5:]))
 
 
 if __name__ == '__main__':

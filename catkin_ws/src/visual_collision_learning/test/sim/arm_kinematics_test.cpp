@@ -61,10 +61,10 @@ TEST(ArmKinematics, ObliquePosture) {
 }
 
 TEST(ArmKinematics, NegativeSecondJointFoldsBack) {
-  // q = (90 deg, -90 deg): joint 2 at (0, 0.3), link 2 back along +x.
+  // q = (90 deg, -90 deg): joint 2 at (0, 0.3), link 2 back along +x (yaw q1 + q2 = 0).
   const ArmKinematics kinematics{ArmConfig()};
   const ArmPoses p = kinematics.poses(JointVector(M_PI / 2, -M_PI / 2));
-  expectPose(p.link2, 0.0, 0.30, 0.0, M_PI / 2);
+  expectPose(p.link2, 0.0, 0.30, 0.0, 0.0);
   expectPose(p.tool, 0.25, 0.30, 0.0, 0.0);
 }
 

@@ -10,10 +10,10 @@ namespace vision {
 
 /// Everything the body detector needs; a nodelet reads it once and passes it in.
 struct BodyDetectorConfig {
-  MatchParams matching;         ///< default: ratio + mutual within 60 px
-  MeanShiftParams mean_shift;   ///< default: Gaussian, h_v = 3 px, h_p = 50 px
-  int min_cluster_size = 5;     ///< clusters smaller than this are never the body; in [1, 100000]
-  double min_motion_px = 1.0;   ///< the body's mean |v| must exceed this [pixels]; in [0, 1000]
+  MatchParams matching;        ///< default: ratio + mutual within 60 px
+  MeanShiftParams mean_shift;  ///< default: flat kernel, h_v = 1.5 px, h_p = 50 px
+  int min_cluster_size = 5;    ///< clusters smaller than this are never the body; in [1, 100000]
+  double min_motion_px = 1.0;  ///< the body's mean |v| must exceed this [pixels]; in [0, 1000]
 
   /// Throws ConfigError naming the first field out of range, e.g. "mean_shift.position_bandwidth_px".
   void validate() const;

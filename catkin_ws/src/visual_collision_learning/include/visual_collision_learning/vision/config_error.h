@@ -1,5 +1,6 @@
 #pragma once
 
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -17,6 +18,14 @@ class ConfigError : public std::invalid_argument {
  private:
   std::string parameter_;
 };
+
+/// "must be <range>, got <value>": the problem text of a ConfigError.
+template <typename T>
+std::string mustBe(const std::string& range, T value) {
+  std::ostringstream s;
+  s << "must be " << range << ", got " << value;
+  return s.str();
+}
 
 }  // namespace vision
 }  // namespace visual_collision_learning

@@ -39,9 +39,9 @@ struct MatchParams {
   /// consistency_radius_px; matches with fewer than consistency_min_neighbours such neighbours are kept.
   /// Off by default: it also trims true matches where a moving body borders a static background.
   bool consistency_check = false;
-  double consistency_radius_px = 30.0;     ///< [pixels], > 0
-  int consistency_min_neighbours = 3;      ///< >= 1
-  double consistency_tolerance_px = 3.0;   ///< [pixels], > 0
+  double consistency_radius_px = 30.0;    ///< [pixels], > 0
+  int consistency_min_neighbours = 3;     ///< >= 1
+  double consistency_tolerance_px = 3.0;  ///< [pixels], > 0
 
   /// Throws ConfigError naming the first field out of range ("matching.<field>").
   void validate() const;
@@ -49,9 +49,9 @@ struct MatchParams {
 
 /// One accepted correspondence.
 struct Match {
-  int before = -1;         ///< index into the before FeatureSet
-  int after = -1;          ///< index into the after FeatureSet
-  float distance = 0.0f;   ///< Euclidean descriptor distance (descriptor units)
+  int before = -1;        ///< index into the before FeatureSet
+  int after = -1;         ///< index into the after FeatureSet
+  float distance = 0.0f;  ///< Euclidean descriptor distance (descriptor units)
 };
 
 /// Result of matching a before frame against an after frame.

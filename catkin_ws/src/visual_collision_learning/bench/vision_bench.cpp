@@ -1,0 +1,168 @@
+// Vision figures for the notes: SIFT, each matcher, mean shift and the whole body detector on a
+// synthetic 640x480 textured frame pair (a textured rectangle moved by (6, 4) px over a textured
+// background, ~2000+ keypoints per frame). Run with `make bench`.
+#include "visual_collision_learning/vision/body_detector.h"
+#include "visual_collision_learning/vision/feature_matcher.h"
+#include "visual_collision_learning/vision/mean_shift.h"
+#include "visual_collision_learning/vision/motion_point.h"
+#include "visual_collision_learning/vision/sift_extractor.h"
+
+#include <benchmark/benchmark.h>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <sstream>
+
+namespace vision = visual_collision_learning::vision;
+
+namespace {
+
+cv::Mat texture(cv::Size size, std::uint64_t seed) {
+  cv::RNG rng(seed);
+  cv::Mat coarse(std::max(2, size.height / 10), std::max(2, size.width / 10), CV_8UC3);
+  rng.fill(coarse, cv::RNG::UNIFORM, 0, 256);
+  cv::Mat image;
+  cv::resize(coarse, image, size, 0, 0, cv::INTER_CUBIC);
+  const int marks = size.area() / 400;
+  for (int k = 0; k < marks; ++k) {
+    const cv::Point c(rng.uniform(0, size.width), rng.uniform(0, size.height));
+    const cv::Scalar color(rng.uniform(0, 256), rng.uniform(0, 256), rng.uniform(0, 256));
+    if (k % 2 == 0) {
+      cv::circle(image, c, rng.uniform(2, 8), color, -1, cv::LINE_AA);
+    } else {
+      cv::rectangle(image, c, c + cv::Point(rng.uniform(3, 12), rng.uniform(3, 12)), color, -1);
+    }
+  }
+  return image;
+}
+
+/// The frame pair and its features, computed once.
+struct Fixture {
+  cv::Mat before_image, after_image;
+  vision::FeatureSet before, after;
+
+  Fixture() {
+    const cv::Mat background = texture(cv::Size(640, 480), 2024);
+    const cv::Mat patch = texture(cv::Size(200, 140), 77);
+    before_image = background.clone();
+    after_image = background.clone();
+    patch.copyTo(before_image(cv::Rect(200, 150, 200, 140)));
+    patch.copyTo(after_image(cv::Rect(206, 154, 200, 140)));
+    vision::SiftExtractor sift;
+    before = sift.extract(before_image);
+    after = sift.extract(after_image);
+  }
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+void setCounters(benchmark::State& state) {
+  state.counters["kp_before"] = static_cast<double>(fixture().before.size());
+  state.counters["kp_after"] = static_cast<double>(fixture().after.size());
+}
+
+void BM_SiftDetectAndCompute(benchmark::State& state) {
+  vision::SiftExtractor sift;
+  const cv::Mat& image = fixture().after_image;
+  for (auto _ : state) {
+    vision::FeatureSet f = sift.extract(image);
+    benchmark::DoNotOptimize(f.keypoints.data());
+  }
+  setCounters(state);
+}
+BENCHMARK(BM_SiftDetectAndCompute)->Unit(benchmark::kMillisecond);
+
+/// Arguments: strategy index (plain, ratio, mutual, ratio_mutual), search radius [px] (0 = whole frame).
+void BM_Match(benchmark::State& state) {
+  vision::MatchParams p;
+  p.strategy = static_cast<vision::MatchStrategy>(state.range(0));
+  p.search_radius_px = static_cast<double>(state.range(1));
+  const vision::FeatureMatcher matcher(p);
+  std::size_t matches = 0;
+  for (auto _ : state) {
+    const vision::MatchResult r = matcher.match(fixture().before, fixture().after);
+    matches = r.matches.size();
+    benchmark::DoNotOptimize(r.matches.data());
+  }
+  state.SetLabel(vision::toString(p.strategy) +
+                 (p.search_radius_px > 0 ? " r=" + std::to_string(state.range(1)) : " whole frame"));
+  state.counters["matches"] = static_cast<double>(matches);
+  setCounters(state);
+}
+BENCHMARK(BM_Match)
+    ->Args({0, 0})
+    ->Args({3, 0})
+    ->Args({0, 60})
+    ->Args({1, 60})
+    ->Args({2, 60})
+    ->Args({3, 60})
+    ->Args({3, 30})
+    ->Unit(benchmark::kMillisecond);
+
+/// OpenCV's brute-force matcher on the same descriptors, for reference (plain, whole frame).
+void BM_OpenCvBruteForceMatch(benchmark::State& state) {
+  cv::BFMatcher bf(cv::NORM_L2, false);
+  for (auto _ : state) {
+    std::vector<cv::DMatch> m;
+    bf.match(fixture().before.descriptors, fixture().after.descriptors, m);
+    benchmark::DoNotOptimize(m.data());
+  }
+  setCounters(state);
+}
+BENCHMARK(BM_OpenCvBruteForceMatch)->Unit(benchmark::kMillisecond);
+
+/// Arguments: kernel (0 flat, 1 Gaussian), h_p [px], Gaussian support [tenths of a bandwidth], early stop
+/// (0 off, 1 at 0.05), convergence tolerance [1e-4 bandwidths]. h_v = 1.5 px.
+void BM_MeanShift(benchmark::State& state) {
+  const vision::MatchResult r = vision::FeatureMatcher().match(fixture().before, fixture().after);
+  const std::vector<vision::MotionPoint> points = vision::motionPoints(fixture().before, fixture().after, r.matches);
+  vision::MeanShiftParams p;
+  p.kernel = state.range(0) == 0 ? vision::MeanShiftKernel::kFlat : vision::MeanShiftKernel::kGaussian;
+  p.position_bandwidth_px = static_cast<double>(state.range(1));
+  p.gaussian_support = 0.1 * static_cast<double>(state.range(2));
+  p.early_stop_distance = state.range(3) == 0 ? 0.0 : 0.05;
+  p.convergence_tolerance = 1e-4 * static_cast<double>(state.range(4));
+  const vision::MeanShift ms(p);
+  vision::MeanShiftResult c;
+  for (auto _ : state) {
+    c = ms.cluster(points);
+    benchmark::DoNotOptimize(c.labels.data());
+  }
+  std::ostringstream label;
+  label << (state.range(0) == 0 ? "flat" : "gaussian") << " h_p=" << p.position_bandwidth_px;
+  if (state.range(0) != 0) label << " support=" << p.gaussian_support;
+  label << " tol=" << p.convergence_tolerance << (state.range(3) == 0 ? " no early stop" : "");
+  state.SetLabel(label.str());
+  state.counters["points"] = static_cast<double>(points.size());
+  state.counters["clusters"] = static_cast<double>(c.modes.size());
+  state.counters["steps_per_point"] = static_cast<double>(c.iterations) / static_cast<double>(points.size());
+}
+BENCHMARK(BM_MeanShift)
+    ->Args({0, 50, 30, 0, 10})  // the default
+    ->Args({0, 80, 30, 0, 10})
+    ->Args({1, 50, 30, 0, 10})
+    ->Args({1, 50, 30, 1, 10})
+    ->Args({1, 30, 20, 1, 100})
+    ->Unit(benchmark::kMillisecond);
+
+void BM_BodyDetectorOnPrecomputedFeatures(benchmark::State& state) {
+  const vision::BodyDetector detector;
+  vision::BodyResult r;
+  for (auto _ : state) {
+    r = detector.detect(fixture().before, fixture().after);
+    benchmark::DoNotOptimize(r.position);
+  }
+  state.counters["found"] = r.found ? 1.0 : 0.0;
+  state.counters["members"] = static_cast<double>(r.member_indices.size());
+  state.counters["x"] = r.position.x;
+  state.counters["y"] = r.position.y;
+  setCounters(state);
+}
+BENCHMARK(BM_BodyDetectorOnPrecomputedFeatures)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

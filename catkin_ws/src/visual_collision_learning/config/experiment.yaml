@@ -1,0 +1,39 @@
+# The experiment: phases run in order by the ExperimentDriver (launch/experiment.launch phases:= picks).
+# Units: radians, seconds, pixels.
+experiment_driver:
+  seed: 1                     # every random draw of the run follows from it; written to metrics.json
+  step_timeout: 10.0
+  body_acquisition:           # paper Sec. 4.2: P random postures, one small random command at each
+    poses: 116
+    min_step: 0.0349          # 2 deg
+    max_step: 0.0873          # 5 deg
+    body_timeout: 10.0
+
+feature_extractor:
+  contrast_threshold: 0.04
+  edge_threshold: 10.0
+  n_octave_layers: 3
+  sigma: 1.6
+  nfeatures: 0
+  roi: []
+
+body_detector:
+  matching:                   # the default matcher: ratio test + mutual check within a bounded radius
+    strategy: ratio_mutual
+    ratio: 0.8
+    search_radius_px: 60.0
+  compare_matchers:           # measured in the same run, beside the default
+    - strategy: plain         # the paper's: nearest descriptor, no check
+      search_radius_px: 0.0   # whole frame, as the paper
+  mean_shift:
+    kernel: flat              # the Gaussian kernel is ~25x slower and merges small motions into the background
+    displacement_bandwidth_px: 1.5
+    position_bandwidth_px: 50.0
+  min_cluster_size: 5
+  min_motion_px: 1.0
+  max_joint_step: 0.35        # larger commands reposition the arm and are not body probes
+
+evaluator:
+  near_link_px: 15.0          # "around the link"
+  match_tolerance_px: 3.0     # a hand match within 3 px of the true position is a success
+  bare_sift_every: 2

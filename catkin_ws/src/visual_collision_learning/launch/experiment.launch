@@ -1,0 +1,47 @@
+<launch>
+  <!-- The whole experiment in one nodelet manager: simulator, SIFT, body detector, driver, evaluator.
+       make demo runs this headless with the default scene. -->
+  <arg name="scene" default="$(find visual_collision_learning)/config/scenes/default.yaml"/>
+  <arg name="config" default="$(find visual_collision_learning)/config/experiment.yaml"/>
+  <arg name="results_dir" default="$(find visual_collision_learning)/../../../results/latest"/>
+  <arg name="record" default="false"/>
+  <arg name="rviz" default="false"/>
+  <arg name="phases" default="all" doc="comma-separated phase names, or all"/>
+  <arg name="seed" default="1"/>
+  <arg name="manager" default="vcl_manager"/>
+
+  <!-- One section per nodelet, named as the nodelet: each becomes that nodelet's private namespace. -->
+  <rosparam command="load" file="$(arg config)"/>
+
+  <include file="$(find visual_collision_learning)/launch/sim.launch">
+    <arg name="scene" value="$(arg scene)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="manager" value="$(arg manager)"/>
+  </include>
+
+  <node pkg="nodelet" type="nodelet" name="feature_extractor"
+        args="load visual_collision_learning/FeatureExtractor $(arg manager) --no-bond" output="screen"/>
+  <node pkg="nodelet" type="nodelet" name="body_detector"
+        args="load visual_collision_learning/BodyDetector $(arg manager) --no-bond" output="screen">
+    <param name="noise_store_path" value="$(arg results_dir)/models/noise_features.yml"/>
+  </node>
+  <node pkg="nodelet" type="nodelet" name="evaluator"
+        args="load visual_collision_learning/Evaluator $(arg manager) --no-bond" output="screen">
+    <param name="results_dir" value="$(arg results_dir)"/>
+  </node>
+  <node pkg="nodelet" type="nodelet" name="experiment_driver"
+        args="load visual_collision_learning/ExperimentDriver $(arg manager) --no-bond" output="screen">
+    <param name="phases" value="$(arg phases)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <rosparam command="load" file="$(arg scene)" ns="scene"/>
+  </node>
+
+  <!-- Waits for metrics.json, writes report.md and figures, prints the tables, then ends the launch. -->
+  <node pkg="visual_collision_learning" type="make_report.py" name="report" output="screen" required="true">
+    <param name="results_dir" value="$(arg results_dir)"/>
+  </node>
+
+  <node if="$(arg record)" pkg="rosbag" type="record" name="record"
+        args="-O $(arg results_dir)/experiment.bag arm/command arm/step joint_states features body experiment/status
+              stereo/left/image_raw stereo/left/camera_info"/>
+</launch>

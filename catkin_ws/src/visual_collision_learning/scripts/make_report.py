@@ -1,0 +1,163 @@
+#!/usr/bin/python3
+"""Writes results_dir/report.md (the paper's figures beside ours) and figures/*.png once the evaluator
+has written metrics.json, prints the tables, and exits, which ends the experiment's launch."""
+import json
+import os
+import sys
+import threading
+
+import matplotlib
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import rospy  # noqa: E402
+from sensor_msgs.msg import Image  # noqa: E402
+from std_msgs.msg import String  # noqa: E402
+
+# The paper's results (Sec. 4.2 and Table 2).
+PAPER = {
+    'body_extraction': {'poses': 116, 'around_link_rate': 1.0, 'on_link_rate': 0.905},
+    'sift_matching': {'avg_features': 30.0, 'success_rate': 0.487, 'no_match_rate': 0.340, 'wrong_match_rate': 0.173},
+}
+DEBUG_FIGURES = 3
+
+
+def pct(v):
+    return '—' if v is None else '%.1f %%' % (100.0 * v)
+
+
+def num(v, fmt='%.1f'):
+    return '—' if v is None else fmt % v
+
+
+def body_table(m):
+    be = m.get('body_extraction')
+    if not be:
+        return []
+    default = be['matcher']
+    others = [k for k in be['by_matcher'] if k != default]
+    cols = [default] + others
+    head = '| body extraction (Sec. 4.2) | paper | ' + ' | '.join('ours, %s%s' % (c, ' (default)' if c == default else '')
+                                                           for c in cols) + ' |'
+    rows = [head, '|' + '---|' * (2 + len(cols))]
+    p = PAPER['body_extraction']
+    rows.append('| poses | %d | ' % p['poses'] + ' | '.join('%d' % be['by_matcher'][c]['poses'] for c in cols) + ' |')
+    rows.append('| body found | — | ' + ' | '.join(pct(be['by_matcher'][c]['found_rate']) for c in cols) + ' |')
+    rows.append('| around the link (≤ 15 px) | %s | ' % pct(p['around_link_rate']) +
+                ' | '.join(pct(be['by_matcher'][c]['around_link_rate']) for c in cols) + ' |')
+    rows.append('| on the link | %s | ' % pct(p['on_link_rate']) +
+                ' | '.join(pct(be['by_matcher'][c]['on_link_rate']) for c in cols) + ' |')
+    return rows
+
+
+def matching_table(m):
+    sm = m.get('sift_matching')
+    if not sm:
+        return []
+    default = sm['matcher']
+    cols = [default] + [k for k in sm['by_matcher'] if k != default]
+    p = PAPER['sift_matching']
+    rows = ['| SIFT matching on the hand (Table 2) | paper | ' +
+            ' | '.join('ours, %s%s' % (c, ' (default)' if c == default else '') for c in cols) + ' |',
+            '|' + '---|' * (2 + len(cols))]
+    rows.append('| avg. features on the hand per pair | %s | ' % num(p['avg_features']) +
+                ' | '.join(num(sm['by_matcher'][c]['avg_features']) for c in cols) + ' |')
+    for key, label in [('success_rate', 'success (within %.0f px)' % sm.get('tolerance_px', 3)),
+                       ('no_match_rate', 'failure 1: no match'), ('wrong_match_rate', 'failure 2: wrong match')]:
+        rows.append('| %s | %s | ' % (label, pct(p[key])) + ' | '.join(pct(sm['by_matcher'][c][key]) for c in cols) + ' |')
+    return rows
+
+
+def timing_table(m):
+    t = m.get('timing', {})
+    rows = ['| timing | value |', '|---|---|']
+    rows.append('| wall time of the run | %s s |' % num(t.get('wall_s')))
+    rows.append('| frames | %d |' % (t.get('frames') or 0))
+    for phase, v in t.get('phases', {}).items():
+        rows.append('| phase %s | %s s, %d commands |' % (phase, num(v.get('wall_s')), v.get('commands', 0)))
+    rows.append('| feature extraction (SIFT + message), median | %s ms |' % num(t.get('feature_extraction_ms')))
+    rows.append('| body detection (match + mean shift + select), median | %s ms |' % num(t.get('body_detection_ms')))
+    rows.append('| OpenCV bare SIFT detect+compute, same frames, median | %s ms |' % num(t.get('bare_sift_ms')))
+    rows.append('| pipeline / bare SIFT | %s (target ≤ 1.2) |' % num(t.get('pipeline_to_sift_ratio'), '%.2f'))
+    return rows
+
+
+def bar_figure(m, path):
+    be, sm = m.get('body_extraction'), m.get('sift_matching')
+    if not be or not sm:
+        return False
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    labels = ['around link', 'on link']
+    series = [('paper', [PAPER['body_extraction']['around_link_rate'], PAPER['body_extraction']['on_link_rate']])]
+    for c, v in be['by_matcher'].items():
+        series.append((c, [v['around_link_rate'] or 0, v['on_link_rate'] or 0]))
+    x = np.arange(len(labels))
+    w = 0.8 / len(series)
+    for i, (name, vals) in enumerate(series):
+        ax[0].bar(x + i * w, vals, w, label=name)
+    ax[0].set_xticks(x + 0.4 - w / 2, labels)
+    ax[0].set_ylim(0, 1.05)
+    ax[0].set_title('body extraction, %d poses' % be['poses'])
+    ax[0].legend()
+    labels = ['success', 'no match', 'wrong']
+    keys = ['success_rate', 'no_match_rate', 'wrong_match_rate']
+    series = [('paper', [PAPER['sift_matching'][k] for k in keys])]
+    for c, v in sm['by_matcher'].items():
+        series.append((c, [v[k] or 0 for k in keys]))
+    w = 0.8 / len(series)
+    for i, (name, vals) in enumerate(series):
+        ax[1].bar(x[:3] + i * w, vals, w, label=name)
+    ax[1].set_xticks(x[:3] + 0.4 - w / 2, labels)
+    ax[1].set_ylim(0, 1.05)
+    ax[1].set_title('SIFT matching on the hand (Table 2)')
+    ax[1].legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return True
+
+
+def main():
+    rospy.init_node('report')
+    results_dir = rospy.get_param('~results_dir')
+    timeout = rospy.get_param('~timeout', 1800.0)
+    figures = os.path.join(results_dir, 'figures')
+    os.makedirs(figures, exist_ok=True)
+    written = threading.Event()
+    saved = []
+
+    def on_debug(msg):
+        if len(saved) >= DEBUG_FIGURES or msg.encoding != 'rgb8':
+            return
+        img = np.frombuffer(msg.data, np.uint8).reshape(msg.height, msg.width, 3)
+        path = os.path.join(figures, 'body_detection_%d.png' % len(saved))
+        plt.imsave(path, img)
+        saved.append(os.path.basename(path))
+
+    rospy.Subscriber('body_detector/debug_image', Image, on_debug, queue_size=2, buff_size=2 ** 24)
+    rospy.Subscriber('evaluation/written', String, lambda m: written.set(), queue_size=1)
+    if not written.wait(timeout):
+        rospy.logfatal('report: no metrics.json within %.0f s', timeout)
+        sys.exit(1)
+    with open(os.path.join(results_dir, 'metrics.json')) as f:
+        m = json.load(f)
+
+    lines = ['# visual_collision_learning: results', '',
+             'Seed %d; phases: %s.%s' % (m.get('seed', 0), ', '.join(m.get('phases', [])),
+                                         ' **The run was aborted: see the console.**' if m.get('aborted') else ''), '']
+    for table in (body_table(m), matching_table(m), timing_table(m)):
+        if table:
+            lines += table + ['']
+    if bar_figure(m, os.path.join(figures, 'paper_vs_ours.png')):
+        lines += ['![paper vs ours](figures/paper_vs_ours.png)', '']
+    for name in saved:
+        lines += ['![body detection: matched blue, unmatched red, body cluster outlined](figures/%s)' % name]
+    text = '\n'.join(lines) + '\n'
+    with open(os.path.join(results_dir, 'report.md.tmp'), 'w') as f:
+        f.write(text)
+    os.replace(os.path.join(results_dir, 'report.md.tmp'), os.path.join(results_dir, 'report.md'))
+    print('\n' + text, flush=True)
+
+
+if __name__ == '__main__':
+    main()

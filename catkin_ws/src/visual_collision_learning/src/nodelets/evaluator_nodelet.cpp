@@ -1,0 +1,383 @@
+// The only reader of ground_truth/: judges every body observation and every frame pair's matches
+// against the simulator's labels, depth and link poses, and writes results_dir/metrics.json when the
+// experiment driver says it is done.
+#include "param_reader.h"
+#include "scene_params.h"
+
+#include "visual_collision_learning/BodyObservation.h"
+#include "visual_collision_learning/BodyVerdict.h"
+#include "visual_collision_learning/ExperimentStatus.h"
+#include "visual_collision_learning/FeatureFrame.h"
+#include "visual_collision_learning/FeatureMatches.h"
+#include "visual_collision_learning/GroundTruthState.h"
+#include "visual_collision_learning/experiment/body_evaluation.h"
+#include "visual_collision_learning/experiment/json.h"
+
+#include <cv_bridge/cv_bridge.h>
+#include <nodelet/nodelet.h>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/image_encodings.h>
+#include <std_msgs/String.h>
+
+#include <algorithm>
+#include <chrono>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <sys/stat.h>
+
+namespace visual_collision_learning {
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+double rate(int part, int whole) { return whole > 0 ? static_cast<double>(part) / whole : std::nan(""); }
+
+/// Keeps the last `capacity` items by stamp.
+template <typename T>
+class StampBuffer {
+ public:
+  explicit StampBuffer(std::size_t capacity) : capacity_(capacity) {}
+  void put(std::int64_t stamp, T value) {
+    items_[stamp] = std::move(value);
+    while (items_.size() > capacity_) items_.erase(items_.begin());
+  }
+  const T* get(std::int64_t stamp) const {
+    auto it = items_.find(stamp);
+    return it == items_.end() ? nullptr : &it->second;
+  }
+
+ private:
+  std::size_t capacity_;
+  std::map<std::int64_t, T> items_;
+};
+
+struct BodyTally {
+  int poses = 0, found = 0, near = 0, on = 0;
+};
+struct MatchTally {
+  int pairs = 0;
+  experiment::HandMatchCounts counts;
+};
+
+}  // namespace
+
+class EvaluatorNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override;
+  void onBody(const BodyObservationConstPtr& msg, bool primary);
+  void onMatches(const FeatureMatchesConstPtr& msg);
+  void onImage(const sensor_msgs::ImageConstPtr& msg);
+  void onStatus(const ExperimentStatusConstPtr& msg);
+  /// Judges what has its ground truth; what has not waits for it (messages arrive in any order).
+  void drain();
+  bool judgeBody(const BodyObservation& body);
+  bool judgeMatches(const FeatureMatches& matches);
+  void writeMetrics();
+
+  // Subscriptions
+  ros::Subscriber labels_sub_, depth_sub_, truth_sub_, info_sub_, features_sub_, body_sub_, compare_sub_,
+      matches_sub_, image_sub_, status_sub_;
+
+  // Publications
+  ros::Publisher written_pub_, verdict_pub_;
+  ros::WallTimer write_timer_;
+
+  // Processing state
+  std::mutex mutex_;
+  std::string results_dir_, primary_matcher_;
+  double near_px_ = 15.0, match_tolerance_px_ = 3.0;
+  int bare_sift_every_ = 4;
+  StampBuffer<sensor_msgs::ImageConstPtr> labels_{32}, depth_{32};
+  StampBuffer<GroundTruthStateConstPtr> truth_{32};
+  StampBuffer<FeatureFrameConstPtr> features_{32};
+  sensor_msgs::CameraInfoConstPtr info_;
+  std::deque<BodyObservationConstPtr> pending_bodies_;
+  std::deque<FeatureMatchesConstPtr> pending_matches_;
+  std::map<std::string, BodyTally> bodies_;
+  std::map<std::string, MatchTally> matches_;
+  std::vector<double> feature_ms_, body_ms_, bare_sift_ms_;
+  std::map<std::string, ExperimentStatusConstPtr> phase_status_;
+  ExperimentStatusConstPtr last_status_;
+  std::uint64_t frames_ = 0;
+  ros::WallTime start_;
+  cv::Ptr<cv::SIFT> bare_sift_;
+  bool written_ = false;
+};
+
+void EvaluatorNodelet::onInit() {
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  try {
+    ParamReader p = ParamReader::fromNodeHandle(pnh);
+    p.get("results_dir", results_dir_);
+    if (results_dir_.empty()) throw ParamError(p.fullName("results_dir") + ": required (where metrics.json goes)");
+    p.get("near_link_px", near_px_);
+    p.get("match_tolerance_px", match_tolerance_px_);
+    p.get("primary_matcher", primary_matcher_);
+    p.get("bare_sift_every", bare_sift_every_);
+    if (!(near_px_ > 0 && near_px_ < 200)) throw ParamError(p.fullName("near_link_px") + ": must be in (0, 200) px");
+    if (!(match_tolerance_px_ > 0 && match_tolerance_px_ < 50)) throw ParamError(p.fullName("match_tolerance_px") + ": must be in (0, 50) px");
+    if (bare_sift_every_ < 0) throw ParamError(p.fullName("bare_sift_every") + ": must be >= 0 (0 = never)");
+    p.rejectUnknown();
+  } catch (const std::exception& e) {
+    NODELET_FATAL("invalid parameter %s", e.what());
+    throw;
+  }
+  ::mkdir(results_dir_.c_str(), 0755);
+  bare_sift_ = cv::SIFT::create();
+  start_ = ros::WallTime::now();
+  written_pub_ = nh.advertise<std_msgs::String>("evaluation/written", 1, true);
+  verdict_pub_ = nh.advertise<BodyVerdict>("evaluation/body", 50);
+  auto keep = [this](StampBuffer<sensor_msgs::ImageConstPtr>& buffer) {
+    return [this, &buffer](const sensor_msgs::ImageConstPtr& m) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      buffer.put(static_cast<std::int64_t>(m->header.stamp.toNSec()), m);
+      drain();
+    };
+  };
+  labels_sub_ = nh.subscribe<sensor_msgs::Image>("ground_truth/labels", 10, keep(labels_));
+  depth_sub_ = nh.subscribe<sensor_msgs::Image>("stereo/depth/image_raw", 10, keep(depth_));
+  truth_sub_ = nh.subscribe<GroundTruthState>("ground_truth/state", 20, [this](const GroundTruthStateConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    truth_.put(static_cast<std::int64_t>(m->header.stamp.toNSec()), m);
+    drain();
+  });
+  info_sub_ = nh.subscribe<sensor_msgs::CameraInfo>("stereo/left/camera_info", 2, [this](const sensor_msgs::CameraInfoConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    info_ = m;
+  });
+  features_sub_ = nh.subscribe<FeatureFrame>("features", 20, [this](const FeatureFrameConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    features_.put(static_cast<std::int64_t>(m->header.stamp.toNSec()), m);
+    feature_ms_.push_back(m->processing_ms);
+    ++frames_;
+    drain();
+  });
+  body_sub_ = nh.subscribe<BodyObservation>("body", 50, [this](const BodyObservationConstPtr& m) { onBody(m, true); });
+  compare_sub_ = nh.subscribe<BodyObservation>("body_detector/compare", 50,
+                                                [this](const BodyObservationConstPtr& m) { onBody(m, false); });
+  matches_sub_ = nh.subscribe("body_detector/matches", 50, &EvaluatorNodelet::onMatches, this);
+  image_sub_ = nh.subscribe("stereo/left/image_raw", 2, &EvaluatorNodelet::onImage, this);
+  status_sub_ = nh.subscribe("experiment/status", 20, &EvaluatorNodelet::onStatus, this);
+  NODELET_INFO("evaluator ready: results in %s", results_dir_.c_str());
+}
+
+void EvaluatorNodelet::onBody(const BodyObservationConstPtr& msg, bool primary) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (primary) {
+    if (primary_matcher_.empty()) primary_matcher_ = msg->matcher;
+    body_ms_.push_back(msg->processing_ms);
+  }
+  pending_bodies_.push_back(msg);
+  drain();
+}
+
+void EvaluatorNodelet::onMatches(const FeatureMatchesConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  pending_matches_.push_back(msg);
+  drain();
+}
+
+void EvaluatorNodelet::onImage(const sensor_msgs::ImageConstPtr& msg) {
+  // OpenCV's bare SIFT on the same frames as the pipeline: the yardstick of timing.pipeline_to_sift_ratio.
+  static std::uint64_t count = 0;
+  if (bare_sift_every_ == 0 || count++ % bare_sift_every_ != 0) return;
+  try {
+    cv_bridge::CvImageConstPtr cv = cv_bridge::toCvShare(msg, sensor_msgs::image_encodings::MONO8);
+    std::vector<cv::KeyPoint> keypoints;
+    cv::Mat descriptors;
+    const auto start = std::chrono::steady_clock::now();
+    bare_sift_->detectAndCompute(cv->image, cv::noArray(), keypoints, descriptors);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    std::lock_guard<std::mutex> lock(mutex_);
+    bare_sift_ms_.push_back(ms);
+  } catch (const std::exception& e) {
+    NODELET_ERROR_THROTTLE(1.0, "bare SIFT timing: %s", e.what());
+  }
+}
+
+void EvaluatorNodelet::drain() {
+  for (std::size_t n = pending_bodies_.size(); n > 0; --n) {
+    BodyObservationConstPtr b = pending_bodies_.front();
+    pending_bodies_.pop_front();
+    if (!judgeBody(*b)) pending_bodies_.push_back(b);
+  }
+  for (std::size_t n = pending_matches_.size(); n > 0; --n) {
+    FeatureMatchesConstPtr m = pending_matches_.front();
+    pending_matches_.pop_front();
+    if (!judgeMatches(*m)) pending_matches_.push_back(m);
+  }
+  // Nothing waits forever: the buffers hold 32 frames, so older items can no longer be judged.
+  while (pending_bodies_.size() > 64) pending_bodies_.pop_front();
+  while (pending_matches_.size() > 64) pending_matches_.pop_front();
+}
+
+bool EvaluatorNodelet::judgeBody(const BodyObservation& body) {
+  const sensor_msgs::ImageConstPtr* labels = labels_.get(static_cast<std::int64_t>(body.header.stamp.toNSec()));
+  if (!labels) return false;
+  cv_bridge::CvImageConstPtr cv = cv_bridge::toCvShare(*labels, sensor_msgs::image_encodings::MONO8);
+  const experiment::BodyVerdict v =
+      experiment::judgeBody(cv->image, body.found, cv::Point2d(body.position.x, body.position.y), near_px_);
+  BodyVerdictPtr verdict = boost::make_shared<BodyVerdict>();
+  verdict->header = body.header;
+  verdict->id = body.id;
+  verdict->matcher = body.matcher;
+  verdict->found = v.found;
+  verdict->near_link = v.near_link;
+  verdict->on_link = v.on_link;
+  verdict->distance_px = v.distance_px;
+  verdict_pub_.publish(BodyVerdictConstPtr(verdict));
+  BodyTally& t = bodies_[body.matcher];
+  ++t.poses;
+  t.found += v.found;
+  t.near += v.near_link;
+  t.on += v.on_link;
+  if (body.matcher == primary_matcher_ && t.poses % 10 == 0) {
+    NODELET_INFO("[evaluator] %d observations (%s): found %.1f%%, near link %.1f%%, on link %.1f%%", t.poses,
+                 body.matcher.c_str(), 100.0 * rate(t.found, t.poses), 100.0 * rate(t.near, t.poses),
+                 100.0 * rate(t.on, t.poses));
+  }
+  return true;
+}
+
+bool EvaluatorNodelet::judgeMatches(const FeatureMatches& m) {
+  const auto after_stamp = static_cast<std::int64_t>(m.header.stamp.toNSec());
+  const auto before_stamp = static_cast<std::int64_t>(m.before_stamp.toNSec());
+  const FeatureFrameConstPtr* fb = features_.get(before_stamp);
+  const FeatureFrameConstPtr* fa = features_.get(after_stamp);
+  const sensor_msgs::ImageConstPtr* lb = labels_.get(before_stamp);
+  const sensor_msgs::ImageConstPtr* db = depth_.get(before_stamp);
+  const GroundTruthStateConstPtr* tb = truth_.get(before_stamp);
+  const GroundTruthStateConstPtr* ta = truth_.get(after_stamp);
+  if (!fb || !fa || !lb || !db || !tb || !ta || !info_) return false;
+  experiment::HandMatchInput in;
+  for (const Keypoint& k : (*fb)->keypoints) in.before_points.emplace_back(k.x, k.y);
+  for (const Keypoint& k : (*fa)->keypoints) in.after_points.emplace_back(k.x, k.y);
+  for (std::size_t i = 0; i < m.before_indices.size() && i < m.after_indices.size(); ++i) {
+    in.matches.emplace_back(static_cast<int>(m.before_indices[i]), static_cast<int>(m.after_indices[i]));
+  }
+  in.before_labels = cv_bridge::toCvShare(*lb, sensor_msgs::image_encodings::MONO8)->image;
+  in.before_depth = cv_bridge::toCvShare(*db, sensor_msgs::image_encodings::TYPE_32FC1)->image;
+  in.link2_before = poseFromMsg((*tb)->link2_pose);
+  in.link2_after = poseFromMsg((*ta)->link2_pose);
+  in.link2_length = (poseFromMsg((*tb)->tool_pose).translation() - in.link2_before.translation()).norm();
+  in.camera.fx = info_->K[0];
+  in.camera.fy = info_->K[4];
+  in.camera.cx = info_->K[2];
+  in.camera.cy = info_->K[5];
+  in.camera.width = static_cast<int>(info_->width);
+  in.camera.height = static_cast<int>(info_->height);
+  in.camera.world_from_optical = poseFromMsg((*tb)->left_camera_pose);
+  in.tolerance_px = match_tolerance_px_;
+  const experiment::HandMatchCounts c = experiment::evaluateHandMatching(in);
+  MatchTally& t = matches_[m.matcher];
+  ++t.pairs;
+  t.counts.features += c.features;
+  t.counts.success += c.success;
+  t.counts.no_match += c.no_match;
+  t.counts.wrong += c.wrong;
+  return true;
+}
+
+void EvaluatorNodelet::onStatus(const ExperimentStatusConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  last_status_ = msg;
+  if (msg->phase_done) phase_status_[msg->phase] = msg;
+  if (msg->experiment_done && !written_) {
+    written_ = true;
+    // Let the last observations of the run arrive and be judged before writing.
+    write_timer_ = getNodeHandle().createWallTimer(ros::WallDuration(1.5), [this](const ros::WallTimerEvent&) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      writeMetrics();
+    }, true);
+  }
+}
+
+void EvaluatorNodelet::writeMetrics() {
+  using experiment::Json;
+  Json root = Json::object();
+  root["seed"] = last_status_ ? static_cast<int>(last_status_->seed) : 0;
+  root["aborted"] = last_status_ && last_status_->phase == "aborted";
+  Json phases = Json::array();
+  if (last_status_) {
+    for (const auto& p : last_status_->phases) phases.push_back(p);
+  }
+  root["phases"] = phases;
+  auto bodyBlock = [](const BodyTally& t) {
+    Json b = Json::object();
+    b["poses"] = t.poses;
+    b["found_rate"] = rate(t.found, t.poses);
+    b["around_link_rate"] = rate(t.near, t.poses);
+    b["on_link_rate"] = rate(t.on, t.poses);
+    return b;
+  };
+  auto matchBlock = [](const MatchTally& t) {
+    Json b = Json::object();
+    b["pairs"] = t.pairs;
+    b["avg_features"] = t.pairs > 0 ? static_cast<double>(t.counts.features) / t.pairs : std::nan("");
+    b["success_rate"] = rate(t.counts.success, t.counts.features);
+    b["no_match_rate"] = rate(t.counts.no_match, t.counts.features);
+    b["wrong_match_rate"] = rate(t.counts.wrong, t.counts.features);
+    return b;
+  };
+  if (!bodies_.empty()) {
+    Json block = bodyBlock(bodies_.count(primary_matcher_) ? bodies_[primary_matcher_] : BodyTally());
+    block["matcher"] = primary_matcher_;
+    Json by = Json::object();
+    for (const auto& kv : bodies_) by[kv.first] = bodyBlock(kv.second);
+    block["by_matcher"] = by;
+    root["body_extraction"] = block;
+  }
+  if (!matches_.empty()) {
+    Json block = matchBlock(matches_.count(primary_matcher_) ? matches_[primary_matcher_] : MatchTally());
+    block["matcher"] = primary_matcher_;
+    block["tolerance_px"] = match_tolerance_px_;
+    Json by = Json::object();
+    for (const auto& kv : matches_) by[kv.first] = matchBlock(kv.second);
+    block["by_matcher"] = by;
+    root["sift_matching"] = block;
+  }
+  Json timing = Json::object();
+  timing["wall_s"] = (ros::WallTime::now() - start_).toSec();
+  timing["frames"] = static_cast<double>(frames_);
+  const double fe = median(feature_ms_), bd = median(body_ms_), sift = median(bare_sift_ms_);
+  timing["feature_extraction_ms"] = fe;
+  timing["body_detection_ms"] = bd;
+  timing["pipeline_ms"] = fe + bd;
+  timing["bare_sift_ms"] = sift;
+  timing["pipeline_to_sift_ratio"] = (fe + bd) / sift;
+  Json per_phase = Json::object();
+  for (const auto& kv : phase_status_) {
+    Json p = Json::object();
+    p["wall_s"] = kv.second->phase_wall_s;
+    p["commands"] = static_cast<int>(kv.second->commands);
+    per_phase[kv.first] = p;
+  }
+  timing["phases"] = per_phase;
+  root["timing"] = timing;
+  const std::string path = results_dir_ + "/metrics.json";
+  try {
+    experiment::writeFileAtomically(path, root.dump());
+    NODELET_INFO("wrote %s", path.c_str());
+    std_msgs::StringPtr done = boost::make_shared<std_msgs::String>();
+    done->data = path;
+    written_pub_.publish(std_msgs::StringConstPtr(done));
+  } catch (const std::exception& e) {
+    NODELET_ERROR("%s", e.what());
+  }
+}
+
+}  // namespace visual_collision_learning
+
+PLUGINLIB_EXPORT_CLASS(visual_collision_learning::EvaluatorNodelet, nodelet::Nodelet)

@@ -1,0 +1,200 @@
+#include "visual_collision_learning/vision/noise_feature_store.h"
+
+#include <opencv2/core/hal/hal.hpp>
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace visual_collision_learning {
+namespace vision {
+
+namespace {
+
+constexpr char kMagic[8] = {'V', 'C', 'L', 'N', 'O', 'I', 'S', 'E'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::size_t kHeaderBytes = 8 + 4 + 4 + 8;
+constexpr std::size_t kRecordBytes = 5 * 4 + 4 + kDescriptorSize * 4;
+constexpr std::size_t kChecksumBytes = 8;
+
+std::uint64_t fnv1a(const unsigned char* data, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ data[i]) * 1099511628211ull;
+  return h;
+}
+
+// The format is little-endian; so is every platform this package builds on (x86-64, aarch64).
+template <typename T>
+void put(std::vector<unsigned char>& out, T value) {
+  unsigned char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  out.insert(out.end(), bytes, bytes + sizeof(T));
+}
+
+template <typename T>
+T get(const std::vector<unsigned char>& in, std::size_t& offset) {
+  T value;
+  std::memcpy(&value, in.data() + offset, sizeof(T));
+  offset += sizeof(T);
+  return value;
+}
+
+void checkDescriptor(const cv::Mat& descriptor) {
+  if (descriptor.type() != CV_32F || descriptor.total() != static_cast<std::size_t>(kDescriptorSize) ||
+      !descriptor.isContinuous()) {
+    std::ostringstream s;
+    s << "NoiseFeatureStore: a query descriptor must be a continuous 1 x " << kDescriptorSize << " CV_32F matrix, got "
+      << descriptor.rows << " x " << descriptor.cols << " of type " << descriptor.type();
+    throw std::invalid_argument(s.str());
+  }
+}
+
+}  // namespace
+
+NoiseFeatureStore::NoiseFeatureStore() : descriptors_(0, kDescriptorSize, CV_32F) {}
+
+void NoiseFeatureStore::add(const FeatureSet& features, const std::vector<int>& indices) {
+  const std::string bad = features.validationError();
+  if (!bad.empty()) throw std::invalid_argument("NoiseFeatureStore::add: " + bad);
+  for (int i : indices) {
+    if (i < 0 || static_cast<std::size_t>(i) >= features.size()) {
+      std::ostringstream s;
+      s << "NoiseFeatureStore::add: index " << i << " is out of range [0, " << features.size() << ")";
+      throw std::invalid_argument(s.str());
+    }
+  }
+  for (int i : indices) {
+    keypoints_.push_back(features.keypoints[i]);
+    descriptors_.push_back(features.descriptors.row(i));
+  }
+}
+
+void NoiseFeatureStore::clear() {
+  keypoints_.clear();
+  descriptors_ = cv::Mat(0, kDescriptorSize, CV_32F);
+}
+
+double NoiseFeatureStore::nearestDistance(const cv::Mat& descriptor) const {
+  checkDescriptor(descriptor);
+  const float* q = descriptor.ptr<float>();
+  float best = std::numeric_limits<float>::infinity();
+  for (int r = 0; r < descriptors_.rows; ++r) {
+    best = std::min(best, cv::hal::normL2Sqr_(q, descriptors_.ptr<float>(r), kDescriptorSize));
+  }
+  return std::sqrt(static_cast<double>(best));
+}
+
+bool NoiseFeatureStore::isNoise(const cv::Mat& descriptor, double threshold) const {
+  checkDescriptor(descriptor);
+  if (!(threshold > 0.0)) return false;
+  const float* q = descriptor.ptr<float>();
+  const double t2 = threshold * threshold;
+  for (int r = 0; r < descriptors_.rows; ++r) {
+    if (cv::hal::normL2Sqr_(q, descriptors_.ptr<float>(r), kDescriptorSize) < t2) return true;
+  }
+  return false;
+}
+
+void NoiseFeatureStore::save(const std::string& path) const {
+  std::vector<unsigned char> bytes;
+  bytes.reserve(kHeaderBytes + size() * kRecordBytes + kChecksumBytes);
+  bytes.insert(bytes.end(), kMagic, kMagic + sizeof(kMagic));
+  put<std::uint32_t>(bytes, kVersion);
+  put<std::uint32_t>(bytes, static_cast<std::uint32_t>(kDescriptorSize));
+  put<std::uint64_t>(bytes, static_cast<std::uint64_t>(size()));
+  for (std::size_t i = 0; i < size(); ++i) {
+    const Keypoint& k = keypoints_[i];
+    put<float>(bytes, k.x);
+    put<float>(bytes, k.y);
+    put<float>(bytes, k.size);
+    put<float>(bytes, k.angle);
+    put<float>(bytes, k.response);
+    put<std::int32_t>(bytes, static_cast<std::int32_t>(k.octave));
+    const float* d = descriptors_.ptr<float>(static_cast<int>(i));
+    for (int c = 0; c < kDescriptorSize; ++c) put<float>(bytes, d[c]);
+  }
+  put<std::uint64_t>(bytes, fnv1a(bytes.data(), bytes.size()));
+
+  // Same directory as the target, so that rename() is atomic (same file system).
+  const std::string tmp = path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+  auto fail = [&](const std::string& what) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    throw std::runtime_error("NoiseFeatureStore::save: '" + path + "': " + what + ": " + std::strerror(err));
+  };
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (f == nullptr) fail("cannot create temporary file '" + tmp + "'");
+  const bool written =
+      std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+  const bool closed = std::fclose(f) == 0;
+  if (!written || !closed) fail("cannot write temporary file '" + tmp + "'");
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename '" + tmp + "' over it");
+}
+
+NoiseFeatureStore NoiseFeatureStore::load(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw NoiseStoreFileError(path, std::string("cannot open for reading: ") + std::strerror(errno));
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw NoiseStoreFileError(path, "read error");
+
+  std::ostringstream why;
+  if (bytes.size() < kHeaderBytes + kChecksumBytes) {
+    why << "truncated: " << bytes.size() << " bytes, shorter than the " << kHeaderBytes + kChecksumBytes
+        << "-byte header and checksum";
+    throw NoiseStoreFileError(path, why.str());
+  }
+  if (std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
+    throw NoiseStoreFileError(path, "not a noise feature store (the file does not start with \"VCLNOISE\")");
+  }
+  std::size_t offset = sizeof(kMagic);
+  const auto version = get<std::uint32_t>(bytes, offset);
+  const auto width = get<std::uint32_t>(bytes, offset);
+  const auto count = get<std::uint64_t>(bytes, offset);
+  if (version != kVersion) {
+    why << "unsupported format version " << version << " (this build reads version " << kVersion << ")";
+    throw NoiseStoreFileError(path, why.str());
+  }
+  if (width != static_cast<std::uint32_t>(kDescriptorSize)) {
+    why << "descriptor size " << width << ", expected " << kDescriptorSize;
+    throw NoiseStoreFileError(path, why.str());
+  }
+  const std::uint64_t max_count = (bytes.size() - kHeaderBytes - kChecksumBytes) / kRecordBytes;
+  if (count > max_count || kHeaderBytes + count * kRecordBytes + kChecksumBytes != bytes.size()) {
+    why << "truncated or padded: the header announces " << count << " features ("
+        << (count <= max_count + 1 ? std::to_string(kHeaderBytes + count * kRecordBytes + kChecksumBytes) + " bytes"
+                                   : std::string("more than the file holds"))
+        << "), the file has " << bytes.size() << " bytes";
+    throw NoiseStoreFileError(path, why.str());
+  }
+  std::size_t checksum_offset = bytes.size() - kChecksumBytes;
+  const auto stored = get<std::uint64_t>(bytes, checksum_offset);
+  const std::uint64_t actual = fnv1a(bytes.data(), bytes.size() - kChecksumBytes);
+  if (stored != actual) throw NoiseStoreFileError(path, "checksum mismatch: the file is corrupt or was edited");
+
+  NoiseFeatureStore store;
+  store.keypoints_.resize(static_cast<std::size_t>(count));
+  store.descriptors_.create(static_cast<int>(count), kDescriptorSize, CV_32F);
+  for (std::size_t i = 0; i < count; ++i) {
+    Keypoint& k = store.keypoints_[i];
+    k.x = get<float>(bytes, offset);
+    k.y = get<float>(bytes, offset);
+    k.size = get<float>(bytes, offset);
+    k.angle = get<float>(bytes, offset);
+    k.response = get<float>(bytes, offset);
+    k.octave = get<std::int32_t>(bytes, offset);
+    float* d = store.descriptors_.ptr<float>(static_cast<int>(i));
+    for (int c = 0; c < kDescriptorSize; ++c) d[c] = get<float>(bytes, offset);
+  }
+  return store;
+}
+
+}  // namespace vision
+}  // namespace visual_collision_learning

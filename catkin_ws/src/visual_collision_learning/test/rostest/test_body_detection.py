@@ -1,0 +1,73 @@
+#!/usr/bin/python3
+"""After small commands in the simulator, BodyObservations with found=true arrive, the evaluator judges
+them on the link, and a large repositioning command is not taken for a body probe."""
+import math
+import threading
+import unittest
+
+import rospy
+import rostest
+
+from visual_collision_learning.msg import BodyObservation, BodyVerdict, FeatureFrame, MotorCommand, StepResult
+
+TIMEOUT = 30.0
+
+
+class BodyDetectionTest(unittest.TestCase):
+    def test_small_command_gives_a_body_on_the_link(self):
+        rospy.init_node('test_body_detection')
+        cond = threading.Condition()
+        bodies, verdicts, steps, features = {}, {}, {}, []
+
+        def keep(store, key):
+            def cb(msg):
+                with cond:
+                    if key is None:
+                        store.append(msg)
+                    else:
+                        store[getattr(msg, key)] = msg
+                    cond.notify_all()
+            return cb
+
+        rospy.Subscriber('body', BodyObservation, keep(bodies, 'id'), queue_size=20)
+        rospy.Subscriber('evaluation/body', BodyVerdict, keep(verdicts, 'id'), queue_size=20)
+        rospy.Subscriber('arm/step', StepResult, keep(steps, 'id'), queue_size=20)
+        rospy.Subscriber('features', FeatureFrame, keep(features, None), queue_size=20)
+        pub = rospy.Publisher('arm/command', MotorCommand, queue_size=10)
+        deadline = rospy.get_time() + TIMEOUT
+        while pub.get_num_connections() == 0 and rospy.get_time() < deadline:
+            rospy.sleep(0.05)
+
+        def send(i, q, mode):
+            pub.publish(MotorCommand(id=i, mode=mode, q=q))
+            with cond:
+                self.assertTrue(cond.wait_for(lambda: i in steps, TIMEOUT), 'no step for %d' % i)
+
+        # Warm-up: the chain simulator -> SIFT -> body detector is connected once a command's features arrive.
+        for i in range(100, 110):
+            send(i, [0.0, 0.0], MotorCommand.RELATIVE)
+            with cond:
+                if cond.wait_for(lambda: bool(features), 3.0):
+                    break
+        self.assertTrue(features, 'no features from the feature extractor')
+        send(1, [math.radians(20), math.radians(90)], MotorCommand.ABSOLUTE)
+        send(2, [math.radians(3), math.radians(-3)], MotorCommand.RELATIVE)
+        send(3, [math.radians(40), math.radians(130)], MotorCommand.ABSOLUTE)  # repositioning, not a probe
+        send(4, [math.radians(-2), math.radians(4)], MotorCommand.RELATIVE)
+        with cond:
+            ok = cond.wait_for(lambda: all(i in verdicts for i in (2, 4)), TIMEOUT)
+        self.assertTrue(ok, 'verdicts: %s, bodies: %s' % (sorted(verdicts), sorted(bodies)))
+        for i in (2, 4):
+            self.assertTrue(bodies[i].found, bodies[i].reason)
+            self.assertGreater(len(bodies[i].members), 4)
+            self.assertGreater(bodies[i].mean_displacement, 1.0)
+            self.assertTrue(verdicts[i].on_link, 'body of command %d at (%.1f, %.1f) is not on the link' %
+                            (i, bodies[i].position.x, bodies[i].position.y))
+        self.assertNotIn(3, bodies, 'a 20 deg repositioning was taken for a body probe')
+        self.assertGreater(min(len(f.keypoints) for f in features), 500)
+        self.assertTrue(all(f.processing_ms > 0 for f in features))
+        self.assertTrue(all(len(f.descriptors) == 128 * len(f.keypoints) for f in features))
+
+
+if __name__ == '__main__':
+    rostest.rosrun('visual_collision_learning', 'body_detection', BodyDetectionTest)
