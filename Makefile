@@ -16,7 +16,7 @@ DEVEL    := $(ROS_ENV) source $(WS)/devel/setup.bash;
 CMAKE_ARGS := -DCMAKE_BUILD_TYPE=Release -DCATKIN_ENABLE_TESTING=ON \
               $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 
-.PHONY: deps build demo test bench lint clean
+.PHONY: deps build demo sim-demo test bench lint clean
 
 deps:
 	@bash tools/install_deps.sh
@@ -25,13 +25,23 @@ build: deps
 	@$(ROS_ENV) cd $(WS) && catkin_make $(CMAKE_ARGS) -j$(JOBS) | grep -v -E '^(\[ *[0-9]+%\] (Built target|Generating)|make\[[0-9]\]: )' || \
 	  { echo "build failed"; exit 1; }
 
-# Until the experiment driver lands, the demo runs the simulator headless through a scripted sweep.
+# The whole experiment, headless, default scene: results/latest/{metrics.json,report.md,figures/,models/}.
 demo: build
+	@rm -f $(RESULTS)/metrics.json $(RESULTS)/report.md
 	@mkdir -p $(RESULTS)
 	@$(DEVEL) export ROS_MASTER_URI=http://localhost:$(ROS_PORT); \
-	  roslaunch -p $(ROS_PORT) --screen $(PKG) sim_demo.launch results_dir:=$(RESULTS)
-	@test -s $(RESULTS)/summary.json || { echo "demo: no summary written to $(RESULTS)"; exit 1; }
-	@cat $(RESULTS)/summary.md
+	  roslaunch -p $(ROS_PORT) $(PKG) experiment.launch results_dir:=$(RESULTS) 2>&1 | \
+	  grep --line-buffered -E '\[(body_acquisition|evaluator)\]|ready|FATAL|ERROR|WARN|wrote' || true
+	@test -s $(RESULTS)/report.md || { echo "demo: no report written to $(RESULTS): see the log above"; exit 1; }
+	@echo; cat $(RESULTS)/report.md
+
+# The simulator alone through a scripted sweep (stereo images, a blocked command): results/sim/.
+sim-demo: build
+	@mkdir -p $(CURDIR)/results/sim
+	@$(DEVEL) export ROS_MASTER_URI=http://localhost:$(ROS_PORT); \
+	  roslaunch -p $(ROS_PORT) --screen $(PKG) sim_demo.launch results_dir:=$(CURDIR)/results/sim
+	@test -s $(CURDIR)/results/sim/summary.json || { echo "sim-demo: no summary written"; exit 1; }
+	@cat $(CURDIR)/results/sim/summary.md
 
 test: build
 	@rm -rf $(WS)/build/test_results

@@ -18,10 +18,13 @@ feature_extractor:
   roi: []
 
 body_detector:
-  matching:                   # the default matcher: ratio test + mutual check within a bounded radius
+  matching:                   # the default: ratio test + mutual check within a bounded radius, then a guided pass
     strategy: ratio_mutual
     ratio: 0.8
-    search_radius_px: 60.0
+    search_radius_px: 30.0    # a probe moves the hand by at most ~25 px
+    guided: true              # unmatched keypoints looked for again where their matched neighbours went
+    guided_radius_px: 3.0
+    guided_max_distance: 450.0
   compare_matchers:           # measured in the same run, beside the default
     - strategy: plain         # the paper's: nearest descriptor, no check
       search_radius_px: 0.0   # whole frame, as the paper
@@ -31,7 +34,7 @@ body_detector:
     position_bandwidth_px: 50.0
   min_cluster_size: 5
   min_motion_px: 1.0
-  max_joint_step: 0.35        # larger commands reposition the arm and are not body probes
+  max_joint_step: 0.1         # larger commands reposition the arm and are not body probes
 
 evaluator:
   near_link_px: 15.0          # "around the link"

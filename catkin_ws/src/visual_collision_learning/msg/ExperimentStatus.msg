@@ -9,3 +9,4 @@ bool experiment_done
 float64 phase_wall_s   # wall time of the phase so far [s]
 uint32 commands        # motor commands sent in this phase
 uint32 seed
+uint32 probe_id       # command id of the probe just done (0: none); the evaluator scores probes only

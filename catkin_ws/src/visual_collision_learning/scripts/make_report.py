@@ -104,10 +104,11 @@ def bar_figure(m, path):
     series = [('paper', [PAPER['sift_matching'][k] for k in keys])]
     for c, v in sm['by_matcher'].items():
         series.append((c, [v[k] or 0 for k in keys]))
+    x = np.arange(len(labels))
     w = 0.8 / len(series)
     for i, (name, vals) in enumerate(series):
-        ax[1].bar(x[:3] + i * w, vals, w, label=name)
-    ax[1].set_xticks(x[:3] + 0.4 - w / 2, labels)
+        ax[1].bar(x + i * w, vals, w, label=name)
+    ax[1].set_xticks(x + 0.4 - w / 2, labels)
     ax[1].set_ylim(0, 1.05)
     ax[1].set_title('SIFT matching on the hand (Table 2)')
     ax[1].legend()
@@ -156,7 +157,7 @@ def main():
     with open(os.path.join(results_dir, 'report.md.tmp'), 'w') as f:
         f.write(text)
     os.replace(os.path.join(results_dir, 'report.md.tmp'), os.path.join(results_dir, 'report.md'))
-    print('\n' + text, flush=True)
+    rospy.loginfo('report: wrote %s', os.path.join(results_dir, 'report.md'))
 
 
 if __name__ == '__main__':

@@ -56,6 +56,10 @@ HandMatchCounts evaluateHandMatching(const HandMatchInput& in) {
     const cv::Point2d truth(c.fx * moved.x() / moved.z() + c.cx, c.fy * moved.y() / moved.z() + c.cy);
     if (truth.x < 0 || truth.y < 0 || truth.x > c.width - 1 || truth.y > c.height - 1) continue;
     ++counts.features;
+    const bool repeatable = std::any_of(in.after_points.begin(), in.after_points.end(), [&](const cv::Point2f& a) {
+      return std::hypot(a.x - truth.x, a.y - truth.y) <= in.tolerance_px;
+    });
+    counts.repeatable += repeatable;
     const int j = match_of[i];
     if (j < 0 || j >= static_cast<int>(in.after_points.size())) {
       ++counts.no_match;

@@ -22,6 +22,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -47,6 +48,11 @@ vision::MatchParams readMatchParams(ParamReader& p, vision::MatchParams m) {
   p.get("consistency_radius_px", m.consistency_radius_px);
   p.get("consistency_min_neighbours", m.consistency_min_neighbours);
   p.get("consistency_tolerance_px", m.consistency_tolerance_px);
+  p.get("guided", m.guided);
+  p.get("guided_neighbourhood_px", m.guided_neighbourhood_px);
+  p.get("guided_min_neighbours", m.guided_min_neighbours);
+  p.get("guided_radius_px", m.guided_radius_px);
+  p.get("guided_max_distance", m.guided_max_distance);
   p.rejectUnknown();
   return m;
 }
@@ -116,7 +122,7 @@ void BodyDetectorNodelet::onInit() {
     std::vector<ParamReader> others = p.list("compare_matchers");
     for (ParamReader& other : others) {
       vision::BodyDetectorConfig c = config;
-      c.matching = readMatchParams(other, config.matching);
+      c.matching = readMatchParams(other, vision::MatchParams());  // the defaults, not the main matcher's
       c.validate();
       compare_configs.push_back(c);
     }
@@ -263,6 +269,8 @@ void BodyDetectorNodelet::publishBody(const vision::CommandFramePairer<Frame>::P
 void BodyDetectorNodelet::saveNoiseStore() {
   if (noise_store_path_.empty() || !noise_store_writable_ || noise_store_.empty()) return;
   try {
+    const std::filesystem::path parent = std::filesystem::path(noise_store_path_).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
     noise_store_.save(noise_store_path_);
   } catch (const std::exception& e) {
     NODELET_ERROR("cannot save the noise store: %s", e.what());

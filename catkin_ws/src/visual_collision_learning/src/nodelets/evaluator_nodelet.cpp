@@ -29,6 +29,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sys/stat.h>
 
 namespace visual_collision_learning {
@@ -70,6 +71,31 @@ struct MatchTally {
   experiment::HandMatchCounts counts;
 };
 
+/// Sums the per-command results of the probes only: other commands (repositioning) are not scored.
+BodyTally tally(const std::map<std::uint32_t, experiment::BodyVerdict>& verdicts, const std::set<std::uint32_t>& probes) {
+  BodyTally t;
+  for (std::uint32_t id : probes) {
+    auto it = verdicts.find(id);
+    ++t.poses;  // a probe without an observation counts as not found
+    if (it == verdicts.end()) continue;
+    t.found += it->second.found;
+    t.near += it->second.near_link;
+    t.on += it->second.on_link;
+  }
+  return t;
+}
+
+MatchTally tally(const std::map<std::uint32_t, experiment::HandMatchCounts>& counts, const std::set<std::uint32_t>& probes) {
+  MatchTally t;
+  for (std::uint32_t id : probes) {
+    auto it = counts.find(id);
+    if (it == counts.end()) continue;
+    ++t.pairs;
+    t.counts += it->second;
+  }
+  return t;
+}
+
 }  // namespace
 
 class EvaluatorNodelet : public nodelet::Nodelet {
@@ -104,8 +130,9 @@ class EvaluatorNodelet : public nodelet::Nodelet {
   sensor_msgs::CameraInfoConstPtr info_;
   std::deque<BodyObservationConstPtr> pending_bodies_;
   std::deque<FeatureMatchesConstPtr> pending_matches_;
-  std::map<std::string, BodyTally> bodies_;
-  std::map<std::string, MatchTally> matches_;
+  std::map<std::string, std::map<std::uint32_t, experiment::BodyVerdict>> verdicts_;  // by matcher, command id
+  std::map<std::string, std::map<std::uint32_t, experiment::HandMatchCounts>> hand_;
+  std::set<std::uint32_t> probes_;
   std::vector<double> feature_ms_, body_ms_, bare_sift_ms_;
   std::map<std::string, ExperimentStatusConstPtr> phase_status_;
   ExperimentStatusConstPtr last_status_;
@@ -238,16 +265,7 @@ bool EvaluatorNodelet::judgeBody(const BodyObservation& body) {
   verdict->on_link = v.on_link;
   verdict->distance_px = v.distance_px;
   verdict_pub_.publish(BodyVerdictConstPtr(verdict));
-  BodyTally& t = bodies_[body.matcher];
-  ++t.poses;
-  t.found += v.found;
-  t.near += v.near_link;
-  t.on += v.on_link;
-  if (body.matcher == primary_matcher_ && t.poses % 10 == 0) {
-    NODELET_INFO("[evaluator] %d observations (%s): found %.1f%%, near link %.1f%%, on link %.1f%%", t.poses,
-                 body.matcher.c_str(), 100.0 * rate(t.found, t.poses), 100.0 * rate(t.near, t.poses),
-                 100.0 * rate(t.on, t.poses));
-  }
+  verdicts_[body.matcher][body.id] = v;
   return true;
 }
 
@@ -281,12 +299,7 @@ bool EvaluatorNodelet::judgeMatches(const FeatureMatches& m) {
   in.camera.world_from_optical = poseFromMsg((*tb)->left_camera_pose);
   in.tolerance_px = match_tolerance_px_;
   const experiment::HandMatchCounts c = experiment::evaluateHandMatching(in);
-  MatchTally& t = matches_[m.matcher];
-  ++t.pairs;
-  t.counts.features += c.features;
-  t.counts.success += c.success;
-  t.counts.no_match += c.no_match;
-  t.counts.wrong += c.wrong;
+  hand_[m.matcher][m.id] = c;
   return true;
 }
 
@@ -294,6 +307,17 @@ void EvaluatorNodelet::onStatus(const ExperimentStatusConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
   last_status_ = msg;
   if (msg->phase_done) phase_status_[msg->phase] = msg;
+  if (msg->probe_id != 0) {
+    probes_.insert(msg->probe_id);
+    if (probes_.size() % 10 == 0) {
+      const BodyTally t = tally(verdicts_[primary_matcher_], probes_);
+      const MatchTally h = tally(hand_[primary_matcher_], probes_);
+      NODELET_INFO("[evaluator] %s %u/%u: body found %.1f%%, around link %.1f%%, on link %.1f%%; hand matches right %.1f%%",
+                   msg->phase.c_str(), msg->index, msg->total, 100.0 * rate(t.found, t.poses),
+                   100.0 * rate(t.near, t.poses), 100.0 * rate(t.on, t.poses),
+                   100.0 * rate(h.counts.success, h.counts.features));
+    }
+  }
   if (msg->experiment_done && !written_) {
     written_ = true;
     // Let the last observations of the run arrive and be judged before writing.
@@ -329,22 +353,25 @@ void EvaluatorNodelet::writeMetrics() {
     b["success_rate"] = rate(t.counts.success, t.counts.features);
     b["no_match_rate"] = rate(t.counts.no_match, t.counts.features);
     b["wrong_match_rate"] = rate(t.counts.wrong, t.counts.features);
+    // SIFT itself re-detects only part of the hand after a motion; no matcher can do better than this.
+    b["repeatable_rate"] = rate(t.counts.repeatable, t.counts.features);
+    b["success_of_repeatable_rate"] = rate(t.counts.success, t.counts.repeatable);
     return b;
   };
-  if (!bodies_.empty()) {
-    Json block = bodyBlock(bodies_.count(primary_matcher_) ? bodies_[primary_matcher_] : BodyTally());
+  if (!probes_.empty() && !verdicts_.empty()) {
+    Json block = bodyBlock(tally(verdicts_[primary_matcher_], probes_));
     block["matcher"] = primary_matcher_;
     Json by = Json::object();
-    for (const auto& kv : bodies_) by[kv.first] = bodyBlock(kv.second);
+    for (const auto& kv : verdicts_) by[kv.first] = bodyBlock(tally(kv.second, probes_));
     block["by_matcher"] = by;
     root["body_extraction"] = block;
   }
-  if (!matches_.empty()) {
-    Json block = matchBlock(matches_.count(primary_matcher_) ? matches_[primary_matcher_] : MatchTally());
+  if (!probes_.empty() && !hand_.empty()) {
+    Json block = matchBlock(tally(hand_[primary_matcher_], probes_));
     block["matcher"] = primary_matcher_;
     block["tolerance_px"] = match_tolerance_px_;
     Json by = Json::object();
-    for (const auto& kv : matches_) by[kv.first] = matchBlock(kv.second);
+    for (const auto& kv : hand_) by[kv.first] = matchBlock(tally(kv.second, probes_));
     block["by_matcher"] = by;
     root["sift_matching"] = block;
   }

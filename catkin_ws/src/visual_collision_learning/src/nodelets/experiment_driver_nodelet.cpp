@@ -40,7 +40,8 @@ class ExperimentDriverNodelet : public nodelet::Nodelet {
   StepResultConstPtr command(const Eigen::Vector2d& q, std::uint8_t mode);
   /// Waits for the body observation of command `id`; nullptr on timeout.
   BodyObservationConstPtr waitBody(std::uint32_t id, double timeout);
-  void publishStatus(const std::string& phase, std::uint32_t index, std::uint32_t total, bool phase_done, bool done);
+  void publishStatus(const std::string& phase, std::uint32_t index, std::uint32_t total, bool phase_done, bool done,
+                     std::uint32_t probe_id = 0);
   bool running() const { return !stop_ && ros::ok(); }
 
   // Subscriptions
@@ -125,7 +126,7 @@ void ExperimentDriverNodelet::onInit() {
 }
 
 void ExperimentDriverNodelet::publishStatus(const std::string& phase, std::uint32_t index, std::uint32_t total,
-                                            bool phase_done, bool done) {
+                                            bool phase_done, bool done, std::uint32_t probe_id) {
   ExperimentStatusPtr s = boost::make_shared<ExperimentStatus>();
   s->header.stamp = ros::Time::now();
   s->phases = phases_;
@@ -137,6 +138,7 @@ void ExperimentDriverNodelet::publishStatus(const std::string& phase, std::uint3
   s->phase_wall_s = (ros::WallTime::now() - phase_start_).toSec();
   s->commands = phase_commands_;
   s->seed = seed_;
+  s->probe_id = probe_id;
   status_pub_.publish(ExperimentStatusConstPtr(s));
 }
 
@@ -183,6 +185,13 @@ void ExperimentDriverNodelet::run() {
       if (ros::WallTime::now() > deadline) throw std::runtime_error("nobody subscribes to arm/command or publishes body");
       ros::WallDuration(0.05).sleep();
     }
+    // Subscriptions connect asynchronously: zero moves until one comes back as a body observation prove
+    // that the whole chain (arm, SIFT, body detector) is up, so the first probe is not lost.
+    bool chain_up = false;
+    for (int k = 0; k < 30 && running() && !chain_up; ++k) {
+      chain_up = waitBody(command(Eigen::Vector2d::Zero(), MotorCommand::RELATIVE)->id, 1.0) != nullptr;
+    }
+    if (!chain_up) throw std::runtime_error("no body observation for 30 warm-up commands: is the body detector running?");
     for (const std::string& phase : phases_) {
       if (!running()) return;
       phase_start_ = ros::WallTime::now();
@@ -216,7 +225,7 @@ void ExperimentDriverNodelet::runBodyAcquisition() {
     const BodyObservationConstPtr body = waitBody(probe->id, body_timeout_);
     found += body && body->found ? 1 : 0;
     if (!body) NODELET_WARN("body_acquisition: no body observation for command %u", probe->id);
-    publishStatus("body_acquisition", i + 1, total, false, false);
+    publishStatus("body_acquisition", i + 1, total, false, false, probe->id);
     if ((i + 1) % 10 == 0 || i + 1 == total) {
       NODELET_INFO("[body_acquisition] %u/%u probes, body found in %.1f%%", i + 1, total, 100.0 * found / (i + 1));
     }

@@ -130,6 +130,63 @@ std::vector<Match> consistentMatches(const std::vector<Match>& matches, const st
   return kept;
 }
 
+/// The guided second pass: see MatchParams::guided.
+std::vector<Match> guidedMatches(std::vector<Match> accepted, const FeatureSet& before, const FeatureSet& after,
+                                 const std::vector<cv::Point2f>& pb, const std::vector<cv::Point2f>& pa,
+                                 const MatchParams& params) {
+  if (accepted.empty()) return accepted;
+  std::vector<char> before_used(pb.size(), 0), after_used(pa.size(), 0);
+  std::vector<cv::Point2f> origin;
+  for (const Match& m : accepted) {
+    before_used[m.before] = after_used[m.after] = 1;
+    origin.push_back(pb[m.before]);
+  }
+  const PointGrid matched_grid(origin, params.guided_neighbourhood_px);
+  const PointGrid after_grid(pa, params.guided_radius_px);
+  const double n2 = params.guided_neighbourhood_px * params.guided_neighbourhood_px;
+  const double r2 = params.guided_radius_px * params.guided_radius_px;
+  const float max_d2 = static_cast<float>(params.guided_max_distance * params.guided_max_distance);
+  std::vector<Match> candidates;
+  std::vector<double> vx, vy;
+  for (std::size_t i = 0; i < pb.size(); ++i) {
+    if (before_used[i]) continue;
+    vx.clear();
+    vy.clear();
+    matched_grid.forEachNear(pb[i].x, pb[i].y, params.guided_neighbourhood_px, [&](int k) {
+      const double dx = origin[k].x - pb[i].x, dy = origin[k].y - pb[i].y;
+      if (dx * dx + dy * dy > n2) return;
+      const Match& m = accepted[k];
+      vx.push_back(pa[m.after].x - pb[m.before].x);
+      vy.push_back(pa[m.after].y - pb[m.before].y);
+    });
+    if (static_cast<int>(vx.size()) < params.guided_min_neighbours) continue;
+    const float px = static_cast<float>(pb[i].x + median(vx)), py = static_cast<float>(pb[i].y + median(vy));
+    const float* di = before.descriptors.ptr<float>(static_cast<int>(i));
+    int best = -1;
+    float best_d = max_d2;
+    after_grid.forEachNear(px, py, params.guided_radius_px, [&](int j) {
+      if (after_used[j]) return;
+      const double dx = pa[j].x - px, dy = pa[j].y - py;
+      if (dx * dx + dy * dy > r2) return;
+      const float d = cv::hal::normL2Sqr_(di, after.descriptors.ptr<float>(j), kDescriptorSize);
+      if (d < best_d) {
+        best_d = d;
+        best = j;
+      }
+    });
+    if (best >= 0) candidates.push_back(Match{static_cast<int>(i), best, std::sqrt(best_d)});
+  }
+  // Two before-keypoints may claim one after-keypoint: the closer descriptor wins.
+  std::sort(candidates.begin(), candidates.end(), [](const Match& a, const Match& b) { return a.distance < b.distance; });
+  for (const Match& c : candidates) {
+    if (after_used[c.after]) continue;
+    after_used[c.after] = 1;
+    accepted.push_back(c);
+  }
+  std::sort(accepted.begin(), accepted.end(), [](const Match& a, const Match& b) { return a.before < b.before; });
+  return accepted;
+}
+
 }  // namespace
 
 MatchStrategy parseMatchStrategy(const std::string& name) {
@@ -175,6 +232,18 @@ void MatchParams::validate() const {
   }
   if (!(consistency_tolerance_px > 0.0 && consistency_tolerance_px <= 1e6)) {
     throw ConfigError("matching.consistency_tolerance_px", mustBe("in (0, 1e6]", consistency_tolerance_px));
+  }
+  if (!(guided_neighbourhood_px > 0.0 && guided_neighbourhood_px <= 1e4)) {
+    throw ConfigError("matching.guided_neighbourhood_px", mustBe("in (0, 1e4]", guided_neighbourhood_px));
+  }
+  if (guided_min_neighbours < 1 || guided_min_neighbours > 10000) {
+    throw ConfigError("matching.guided_min_neighbours", mustBe("in [1, 10000]", guided_min_neighbours));
+  }
+  if (!(guided_radius_px > 0.0 && guided_radius_px <= 100.0)) {
+    throw ConfigError("matching.guided_radius_px", mustBe("in (0, 100]", guided_radius_px));
+  }
+  if (!(guided_max_distance > 0.0 && guided_max_distance <= 1e4)) {
+    throw ConfigError("matching.guided_max_distance", mustBe("in (0, 1e4]", guided_max_distance));
   }
 }
 
@@ -250,6 +319,7 @@ MatchResult FeatureMatcher::match(const FeatureSet& before, const FeatureSet& af
     accepted.push_back(Match{i, j, std::sqrt(d1[i])});
   }
   if (params_.consistency_check) accepted = consistentMatches(accepted, pb, pa, params_);
+  if (params_.guided) accepted = guidedMatches(std::move(accepted), before, after, pb, pa, params_);
 
   MatchResult result;
   result.matches = std::move(accepted);

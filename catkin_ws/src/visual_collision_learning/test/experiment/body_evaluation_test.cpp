@@ -59,6 +59,8 @@ TEST(HandMatching, CountsSuccessNoMatchAndWrong) {
   EXPECT_EQ(c.success, 1);
   EXPECT_EQ(c.wrong, 1);
   EXPECT_EQ(c.no_match, 1);
+  // After keypoints at (56, 36) and (58, 38) are where points 0 and 2 went; point 1's spot (57, 37) is empty.
+  EXPECT_EQ(c.repeatable, 2);
 }
 
 TEST(HandMatching, SkipsPointsWithoutDepth) {

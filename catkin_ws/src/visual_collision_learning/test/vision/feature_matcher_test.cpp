@@ -309,3 +309,56 @@ TEST(FeatureMatcher, MalformedSetsThrowSayingWhichFrame) {
   }
   EXPECT_THROW(matcher.match(bad, good), std::invalid_argument);
 }
+
+TEST(FeatureMatcher, GuidedPassRecoversAKeypointWhoseDescriptorChangedWhereItsNeighboursWent) {
+  // Four keypoints move by (+5, 0) with unchanged descriptors; the fifth moves alike but its descriptor
+  // changed so much that a distractor at the same distance makes the ratio test refuse it.
+  std::vector<Feature> b, a;
+  for (int k = 0; k < 4; ++k) {
+    b.push_back({100.0f + 10 * k, 100.0f, descriptor({{k, 100.0f}})});
+    a.push_back({105.0f + 10 * k, 100.0f, descriptor({{k, 100.0f}})});
+  }
+  b.push_back({115.0f, 110.0f, descriptor({{10, 100.0f}})});
+  a.push_back({120.0f, 110.0f, descriptor({{10, 60.0f}, {11, 50.0f}})});  // the true one, changed: 64.0 away
+  a.push_back({112.0f, 118.0f, descriptor({{10, 60.0f}, {12, 50.0f}})});  // a distractor just as far away
+  vision::MatchParams p = params(vision::MatchStrategy::kRatioMutual, 30.0);
+  const vision::MatchResult plain_pass = vision::FeatureMatcher(p).match(makeSet(b), makeSet(a));
+  ASSERT_EQ(plain_pass.matches.size(), 4u);  // ratio 1.0 refuses the fifth
+  p.guided = true;
+  p.guided_radius_px = 2.0;
+  p.guided_max_distance = 100.0;
+  const vision::MatchResult guided = vision::FeatureMatcher(p).match(makeSet(b), makeSet(a));
+  ASSERT_EQ(guided.matches.size(), 5u);
+  EXPECT_EQ(guided.matches[4].before, 4);
+  EXPECT_EQ(guided.matches[4].after, 4);  // predicted (120, 110): the distractor lies 8.5 px away
+  EXPECT_NEAR(guided.matches[4].distance, std::sqrt(40.0f * 40.0f + 50.0f * 50.0f), 1e-3);
+  EXPECT_EQ(guided.unmatched_after, std::vector<int>{5});
+  // Too far in descriptor space: not taken, however good the position.
+  p.guided_max_distance = 50.0;
+  EXPECT_EQ(vision::FeatureMatcher(p).match(makeSet(b), makeSet(a)).matches.size(), 4u);
+}
+
+TEST(FeatureMatcher, GuidedPassNeedsEnoughMatchedNeighbours) {
+  std::vector<Feature> b{{100.0f, 100.0f, descriptor({{0, 100.0f}})}, {110.0f, 100.0f, descriptor({{10, 100.0f}})}};
+  std::vector<Feature> a{{105.0f, 100.0f, descriptor({{0, 100.0f}})},
+                         {115.0f, 100.0f, descriptor({{10, 60.0f}, {11, 50.0f}})},
+                         {108.0f, 104.0f, descriptor({{10, 60.0f}, {12, 50.0f}})}};
+  vision::MatchParams p = params(vision::MatchStrategy::kRatioMutual, 30.0);
+  p.guided = true;
+  p.guided_max_distance = 100.0;
+  p.guided_min_neighbours = 2;  // only one matched neighbour: no prediction, no guided match
+  EXPECT_EQ(vision::FeatureMatcher(p).match(makeSet(b), makeSet(a)).matches.size(), 1u);
+  p.guided_min_neighbours = 1;
+  EXPECT_EQ(vision::FeatureMatcher(p).match(makeSet(b), makeSet(a)).matches.size(), 2u);
+}
+
+TEST(FeatureMatcher, GuidedParamsOutOfRangeNameTheParameter) {
+  vision::MatchParams p;
+  p.guided_radius_px = 0.0;
+  try {
+    p.validate();
+    FAIL() << "no exception";
+  } catch (const vision::ConfigError& e) {
+    EXPECT_EQ(e.parameter(), "matching.guided_radius_px");
+  }
+}

@@ -47,6 +47,16 @@ struct HandMatchCounts {
   int success = 0;   ///< matched within tolerance of where the surface point really went
   int no_match = 0;  ///< Failure 1: no match at all
   int wrong = 0;     ///< Failure 2: matched elsewhere
+  int repeatable = 0;  ///< some after keypoint lies within tolerance of the true position (SIFT re-detected it)
+
+  HandMatchCounts& operator+=(const HandMatchCounts& o) {
+    features += o.features;
+    success += o.success;
+    no_match += o.no_match;
+    wrong += o.wrong;
+    repeatable += o.repeatable;
+    return *this;
+  }
 };
 
 /// Where the surface point under each hand keypoint went (depth + link poses, projected through the

@@ -43,6 +43,16 @@ struct MatchParams {
   int consistency_min_neighbours = 3;     ///< >= 1
   double consistency_tolerance_px = 3.0;  ///< [pixels], > 0
 
+  /// Guided second pass (beyond the paper): an unmatched before-keypoint is looked for again only within
+  /// guided_radius_px of where its matched neighbours say it went (the median displacement of accepted
+  /// matches within guided_neighbourhood_px), and taken if its descriptor is close enough. It recovers the
+  /// keypoints whose descriptors changed too much for the ratio test but whose motion is plain.
+  bool guided = false;
+  double guided_neighbourhood_px = 40.0;  ///< [pixels], > 0
+  int guided_min_neighbours = 3;          ///< >= 1
+  double guided_radius_px = 3.0;          ///< [pixels], > 0
+  double guided_max_distance = 300.0;     ///< largest descriptor distance accepted (SIFT units), > 0
+
   /// Throws ConfigError naming the first field out of range ("matching.<field>").
   void validate() const;
 };

@@ -1,0 +1,22 @@
+#include "visual_collision_learning/jacobian/test_displacements.h"
+
+#include "visual_collision_learning/jacobian/jacobian_grid_spec.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace visual_collision_learning {
+namespace jacobian {
+
+std::vector<Eigen::Vector2d> axisTestDisplacements(double dq1_rad, double dq2_rad) {
+  if (!(std::isfinite(dq1_rad) && dq1_rad > 0.0) || !(std::isfinite(dq2_rad) && dq2_rad > 0.0)) {
+    throw std::invalid_argument("axisTestDisplacements: dq1_rad and dq2_rad must be finite and > 0");
+  }
+  return {Eigen::Vector2d(dq1_rad, 0.0), Eigen::Vector2d(-dq1_rad, 0.0), Eigen::Vector2d(0.0, dq2_rad),
+          Eigen::Vector2d(0.0, -dq2_rad)};
+}
+
+std::vector<Eigen::Vector2d> defaultTestDisplacements() { return axisTestDisplacements(degToRad(5.0), degToRad(10.0)); }
+
+}  // namespace jacobian
+}  // namespace visual_collision_learning
