@@ -41,7 +41,9 @@
     <param name="results_dir" value="$(arg results_dir)"/>
   </node>
 
+  <!-- rosbag needs the folder before the evaluator makes it: the prefix makes it first. -->
   <node if="$(arg record)" pkg="rosbag" type="record" name="record"
+        launch-prefix="bash -c 'mkdir -p $(arg results_dir) &amp;&amp; exec &quot;$0&quot; &quot;$@&quot;'"
         args="-O $(arg results_dir)/experiment.bag arm/command arm/step joint_states features body experiment/status
               stereo/left/image_raw stereo/left/camera_info"/>
 </launch>

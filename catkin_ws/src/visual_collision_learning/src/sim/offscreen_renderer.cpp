@@ -119,7 +119,7 @@ OffscreenRenderer::OffscreenRenderer(int width, int height)
   glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glClearColor(0.f, 0.f, 0.f, 1.f);
+  glClearColor(0.f, 0.f, 0.f, 0.f);  // alpha 0 marks the pixels no box covers
   glClearStencil(0);
   glEnable(GL_STENCIL_TEST);
   glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
@@ -156,7 +156,14 @@ int OffscreenRenderer::addTexture(const cv::Mat& rgb) {
 }
 
 void OffscreenRenderer::render(const std::vector<RenderBox>& boxes, const PinholeCamera& camera,
-                               RenderTarget& target) {
+                               RenderTarget& target, const RenderTarget* backdrop) {
+  if (backdrop) {
+    const cv::Size size(width_, height_);
+    if (backdrop->rgb.size() != size || (!target.depth.empty() && backdrop->depth.size() != size) ||
+        (!target.labels.empty() && backdrop->labels.size() != size)) {
+      throw std::invalid_argument("OffscreenRenderer::render: the backdrop lacks an output the target asks for");
+    }
+  }
   if (camera.width != width_ || camera.height != height_) {
     throw std::invalid_argument("OffscreenRenderer::render: camera size differs from the renderer's");
   }
@@ -176,7 +183,7 @@ void OffscreenRenderer::render(const std::vector<RenderBox>& boxes, const Pinhol
       throw std::invalid_argument("OffscreenRenderer::render: unknown texture handle");
     }
     glBindTexture(GL_TEXTURE_2D, context_->textures[box.texture]);
-    glColor3f(1.f, 1.f, 1.f);
+    glColor4f(1.f, 1.f, 1.f, 1.f);
     glStencilFunc(GL_ALWAYS, box.label, 0xFF);
     drawBox(box);
   }
@@ -188,10 +195,12 @@ void OffscreenRenderer::render(const std::vector<RenderBox>& boxes, const Pinhol
   for (int r = 0; r < height_; ++r) {
     const unsigned char* src = context_->buffer.data() + static_cast<std::size_t>(height_ - 1 - r) * width_ * 4;
     unsigned char* dst = target.rgb.ptr<unsigned char>(r);
+    const unsigned char* back = backdrop ? backdrop->rgb.ptr<unsigned char>(r) : nullptr;
     for (int c = 0; c < width_; ++c, src += 4, dst += 3) {
-      dst[0] = src[0];
-      dst[1] = src[1];
-      dst[2] = src[2];
+      const unsigned char* from = back && src[3] == 0 ? back + 3 * c : src;
+      dst[0] = from[0];
+      dst[1] = from[1];
+      dst[2] = from[2];
     }
   }
   if (!target.depth.empty()) {
@@ -203,10 +212,16 @@ void OffscreenRenderer::render(const std::vector<RenderBox>& boxes, const Pinhol
     for (int r = 0; r < height_; ++r) {
       const float* src = context_->depth_scratch.data() + static_cast<std::size_t>(height_ - 1 - r) * width_;
       float* dst = target.depth.ptr<float>(r);
+      const unsigned char* alpha = context_->buffer.data() + static_cast<std::size_t>(height_ - 1 - r) * width_ * 4 + 3;
+      const float* back = backdrop ? backdrop->depth.ptr<float>(r) : nullptr;
       for (int c = 0; c < width_; ++c) {
         const double d = src[c];
-        // Window depth -> NDC -> distance along the optical axis.
-        dst[c] = d >= 1.0 ? nan : static_cast<float>(2.0 * near * far / (far + near - (2.0 * d - 1.0) * (far - near)));
+        if (back && alpha[4 * c] == 0) {
+          dst[c] = back[c];
+        } else {
+          // Window depth -> NDC -> distance along the optical axis.
+          dst[c] = d >= 1.0 ? nan : static_cast<float>(2.0 * near * far / (far + near - (2.0 * d - 1.0) * (far - near)));
+        }
       }
     }
   }
@@ -215,8 +230,15 @@ void OffscreenRenderer::render(const std::vector<RenderBox>& boxes, const Pinhol
     context_->stencil_scratch.resize(n);
     glReadPixels(0, 0, width_, height_, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, context_->stencil_scratch.data());
     for (int r = 0; r < height_; ++r) {
-      std::copy_n(context_->stencil_scratch.data() + static_cast<std::size_t>(height_ - 1 - r) * width_, width_,
-                  target.labels.ptr<unsigned char>(r));
+      const unsigned char* src = context_->stencil_scratch.data() + static_cast<std::size_t>(height_ - 1 - r) * width_;
+      unsigned char* dst = target.labels.ptr<unsigned char>(r);
+      if (!backdrop) {
+        std::copy_n(src, width_, dst);
+        continue;
+      }
+      const unsigned char* alpha = context_->buffer.data() + static_cast<std::size_t>(height_ - 1 - r) * width_ * 4 + 3;
+      const unsigned char* back = backdrop->labels.ptr<unsigned char>(r);
+      for (int c = 0; c < width_; ++c) dst[c] = alpha[4 * c] == 0 ? back[c] : src[c];
     }
   }
 }

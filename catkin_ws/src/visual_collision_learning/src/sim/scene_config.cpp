@@ -27,13 +27,20 @@ void requireFinite(const Eigen::Vector3d& v, const std::string& name) {
 
 }  // namespace
 
-void validateBox(const Box& box, const std::string& parameter) {
+void validateBox(const Box& box, const std::string& parameter, double floor_z) {
   for (int i = 0; i < 3; ++i) requirePositive(box.size[i], parameter + ".size" + "[" + std::to_string(i) + "]");
   requireFinite(Eigen::Vector3d(box.pose.translation()), parameter + ".position");
   const Eigen::Matrix3d r = box.pose.linear();
   if (!r.allFinite() || std::abs(r.determinant() - 1.0) > 1e-6 ||
       !(r.transpose() * r).isApprox(Eigen::Matrix3d::Identity(), 1e-6)) {
     throw ConfigError(parameter + ".orientation", "must be a unit quaternion (a rotation)");
+  }
+  // Boxes stand on the table: the renderer draws the table behind everything else.
+  const Eigen::Vector3d half = 0.5 * box.size;
+  const double lowest = box.pose.translation().z() - (r.row(2).cwiseAbs() * half)(0);
+  if (lowest < floor_z - 1e-9) {
+    throw ConfigError(parameter + ".position", "reaches below the table (lowest point z = " + std::to_string(lowest) +
+                                                   " m, background.z = " + std::to_string(floor_z) + " m)");
   }
 }
 
@@ -85,7 +92,7 @@ void validate(const SceneConfig& config) {
   if (bg.z >= lowest_link) throw ConfigError("background.z", "must lie below the arm (< -link_thickness[0]/2)");
 
   for (std::size_t i = 0; i < config.obstacles.size(); ++i) {
-    validateBox(config.obstacles[i], "obstacles[" + std::to_string(i) + "]");
+    validateBox(config.obstacles[i], "obstacles[" + std::to_string(i) + "]", config.background.z);
   }
   if (config.obstacles.size() > 200) throw ConfigError("obstacles", "at most 200 obstacles");
 

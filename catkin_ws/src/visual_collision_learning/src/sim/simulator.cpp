@@ -58,6 +58,11 @@ Simulator::Simulator(const SceneConfig& config) : config_(config), kinematics_(c
   const int bh = std::min(4096, static_cast<int>(std::lround(config_.background.size_y * bg_texels)));
   texture_background_ =
       renderer_->addTexture(generateTexture(bw, bh, seed * 1000u + 4u, 0.007 * bg_texels, kBackgroundPalette));
+  const std::vector<RenderBox> table{backgroundBox()};
+  backdrop_left_.depth.create(config_.camera.height, config_.camera.width, CV_32FC1);
+  backdrop_left_.labels.create(config_.camera.height, config_.camera.width, CV_8UC1);
+  renderer_->render(table, rig_.left, backdrop_left_);
+  renderer_->render(table, rig_.right, backdrop_right_);
 }
 
 Simulator::~Simulator() = default;
@@ -132,7 +137,9 @@ StepOutcome Simulator::step(const Command& command) {
 
 bool Simulator::setObstacles(const std::vector<Box>& obstacles, std::string* message) {
   try {
-    for (std::size_t i = 0; i < obstacles.size(); ++i) validateBox(obstacles[i], "obstacles[" + std::to_string(i) + "]");
+    for (std::size_t i = 0; i < obstacles.size(); ++i) {
+      validateBox(obstacles[i], "obstacles[" + std::to_string(i) + "]", config_.background.z);
+    }
   } catch (const ConfigError& e) {
     if (message) *message = e.what();
     return false;
@@ -152,8 +159,7 @@ bool Simulator::setObstacles(const std::vector<Box>& obstacles, std::string* mes
   return true;
 }
 
-std::vector<RenderBox> Simulator::renderBoxes() const {
-  std::vector<RenderBox> boxes;
+RenderBox Simulator::backgroundBox() const {
   const BackgroundConfig& bg = config_.background;
   RenderBox background;
   background.pose.translation() = Eigen::Vector3d(bg.center_x, bg.center_y, bg.z - 0.005);
@@ -161,8 +167,12 @@ std::vector<RenderBox> Simulator::renderBoxes() const {
   background.texture = texture_background_;
   background.texture_extent = Eigen::Vector2d(bg.size_x, bg.size_y);
   background.label = kLabelBackground;
-  boxes.push_back(background);
+  return background;
+}
 
+std::vector<RenderBox> Simulator::foregroundBoxes() const {
+  const BackgroundConfig& bg = config_.background;
+  std::vector<RenderBox> boxes;
   RenderBox base;
   const double base_top = -0.5 * config_.arm.link_thickness[0];
   base.pose.translation() = Eigen::Vector3d(0, 0, 0.5 * (bg.z + base_top));
@@ -207,13 +217,14 @@ void Simulator::addNoise(cv::Mat& rgb, std::uint64_t stream) {
 
 void Simulator::render(StereoFrame& frame) {
   for (std::size_t i = 0; i < collision_->obstacles().size(); ++i) obstacleTexture(i);
-  const std::vector<RenderBox> boxes = renderBoxes();
+  // The table never moves: it was rendered once per camera, and only what stands on it is drawn now.
+  const std::vector<RenderBox> boxes = foregroundBoxes();
   RenderTarget left{frame.left_rgb, frame.depth, frame.labels};
   if (left.depth.empty()) left.depth.create(rig_.left.height, rig_.left.width, CV_32FC1);
   if (left.labels.empty()) left.labels.create(rig_.left.height, rig_.left.width, CV_8UC1);
-  renderer_->render(boxes, rig_.left, left);
+  renderer_->render(boxes, rig_.left, left, &backdrop_left_);
   RenderTarget right{frame.right_rgb, cv::Mat(), cv::Mat()};
-  renderer_->render(boxes, rig_.right, right);
+  renderer_->render(boxes, rig_.right, right, &backdrop_right_);
   frame.left_rgb = left.rgb;
   frame.depth = left.depth;
   frame.labels = left.labels;

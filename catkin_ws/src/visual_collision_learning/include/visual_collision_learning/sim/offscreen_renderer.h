@@ -44,7 +44,11 @@ class OffscreenRenderer {
   int addTexture(const cv::Mat& rgb);
 
   /// Draws the boxes as seen by the camera. Empty depth/labels in the target are skipped.
-  void render(const std::vector<RenderBox>& boxes, const PinholeCamera& camera, RenderTarget& target);
+  /// With `backdrop` (a render of static scenery by the same camera, with the same outputs), only the
+  /// boxes are rasterised and every pixel they leave empty is taken from the backdrop: the same image as
+  /// drawing everything, provided the backdrop lies behind the boxes, at a fraction of the fragments.
+  void render(const std::vector<RenderBox>& boxes, const PinholeCamera& camera, RenderTarget& target,
+              const RenderTarget* backdrop = nullptr);
 
   int width() const { return width_; }
   int height() const { return height_; }

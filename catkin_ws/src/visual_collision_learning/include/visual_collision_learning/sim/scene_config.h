@@ -83,8 +83,9 @@ struct SceneConfig {
 /// Throws ConfigError naming the first offending parameter (dotted path, e.g. "arm.link_length[1]").
 void validate(const SceneConfig& config);
 
-/// Throws ConfigError if a box has a non-finite pose or a non-positive/NaN size; `parameter` prefixes the name.
-void validateBox(const Box& box, const std::string& parameter);
+/// Throws ConfigError if a box has a non-finite pose or a non-positive/NaN size, or (given the table height
+/// `floor_z`) reaches below the table; `parameter` prefixes the name.
+void validateBox(const Box& box, const std::string& parameter, double floor_z = -1e300);
 
 }  // namespace sim
 }  // namespace visual_collision_learning

@@ -76,7 +76,8 @@ class Simulator {
   std::uint64_t framesRendered() const { return frames_rendered_; }
 
  private:
-  std::vector<RenderBox> renderBoxes() const;
+  RenderBox backgroundBox() const;
+  std::vector<RenderBox> foregroundBoxes() const;
   void addNoise(cv::Mat& rgb, std::uint64_t stream);
   int obstacleTexture(std::size_t index);
 
@@ -88,6 +89,7 @@ class Simulator {
   JointVector q_;
   int texture_base_ = -1, texture_link1_ = -1, texture_link2_ = -1, texture_background_ = -1;
   std::vector<int> obstacle_textures_;
+  RenderTarget backdrop_left_, backdrop_right_;  // the table alone, rendered once per camera
   std::uint64_t frames_rendered_ = 0;
 };
 
