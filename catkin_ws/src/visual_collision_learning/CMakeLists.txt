@@ -1,8 +1,6 @@
 cmake_minimum_required(VERSION 3.10)
 project(visual_collision_learning)
 
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
@@ -15,8 +13,12 @@ find_package(catkin REQUIRED COMPONENTS
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d)
 find_package(Bullet REQUIRED)
+find_package(VISP REQUIRED COMPONENTS visp_core)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED osmesa)
+# After ViSP's config, which resets CMAKE_CXX_STANDARD_REQUIRED.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 add_message_files(FILES
   BodyObservation.msg
@@ -25,6 +27,8 @@ add_message_files(FILES
   FeatureFrame.msg
   FeatureMatches.msg
   GroundTruthState.msg
+  JacobianGrid.msg
+  JacobianPrediction.msg
   Keypoint.msg
   MotorCommand.msg
   Obstacle.msg
@@ -43,13 +47,24 @@ catkin_package(
 )
 
 include_directories(include ${catkin_INCLUDE_DIRS})
-include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS} ${OSMESA_INCLUDE_DIRS})
+include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS} ${OSMESA_INCLUDE_DIRS}
+  ${VISP_INCLUDE_DIRS})
 
 # --- ROS-free core: one folder per module ------------------------------------------------------
 add_library(${PROJECT_NAME}_core
   src/experiment/body_acquisition_plan.cpp
   src/experiment/body_evaluation.cpp
+  src/experiment/jacobian_evaluation.cpp
   src/experiment/json.cpp
+  src/jacobian/broyden_update.cpp
+  src/jacobian/cell_jacobian.cpp
+  src/jacobian/damped_inverse.cpp
+  src/jacobian/jacobian_cell.cpp
+  src/jacobian/jacobian_grid.cpp
+  src/jacobian/jacobian_grid_io.cpp
+  src/jacobian/jacobian_grid_spec.cpp
+  src/jacobian/online_jacobian_grid.cpp
+  src/jacobian/test_displacements.cpp
   src/sim/arm_kinematics.cpp
   src/sim/collision_world.cpp
   src/sim/offscreen_renderer.cpp
@@ -67,7 +82,7 @@ add_library(${PROJECT_NAME}_core
   src/vision/noise_feature_store.cpp
   src/vision/sift_extractor.cpp
 )
-target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBS} ${BULLET_LIBRARIES} ${OSMESA_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBS} ${BULLET_LIBRARIES} ${OSMESA_LIBRARIES} ${VISP_LIBRARIES})
 
 # --- Thin ROS wrappers -------------------------------------------------------------------------
 add_library(${PROJECT_NAME}_nodelets
@@ -76,6 +91,8 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/experiment_driver_nodelet.cpp
   src/nodelets/feature_conversions.cpp
   src/nodelets/feature_extractor_nodelet.cpp
+  src/nodelets/jacobian_conversions.cpp
+  src/nodelets/jacobian_estimator_nodelet.cpp
   src/nodelets/param_reader.cpp
   src/nodelets/scene_params.cpp
   src/nodelets/simulator_nodelet.cpp
@@ -111,8 +128,20 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_experiment_test
     test/experiment/body_acquisition_plan_test.cpp
     test/experiment/body_evaluation_test.cpp
+    test/experiment/jacobian_evaluation_test.cpp
     test/experiment/json_test.cpp)
   target_link_libraries(${PROJECT_NAME}_experiment_test ${PROJECT_NAME}_core gtest_main)
+
+  catkin_add_gtest(${PROJECT_NAME}_jacobian_test
+    test/jacobian/broyden_update_test.cpp
+    test/jacobian/cell_jacobian_test.cpp
+    test/jacobian/damped_inverse_test.cpp
+    test/jacobian/jacobian_grid_io_test.cpp
+    test/jacobian/jacobian_grid_spec_test.cpp
+    test/jacobian/jacobian_grid_test.cpp
+    test/jacobian/online_jacobian_grid_test.cpp
+    test/jacobian/test_displacements_test.cpp)
+  target_link_libraries(${PROJECT_NAME}_jacobian_test ${PROJECT_NAME}_core gtest_main)
 
   # Message conversions: ROS messages, but no master needed.
   catkin_add_gtest(${PROJECT_NAME}_conversions_test test/nodelets/feature_conversions_test.cpp)
@@ -138,6 +167,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/simulator_bad_params.test)
   add_rostest(test/rostest/stereo_image_proc.test)
   add_rostest(test/rostest/body_detection.test)
+  add_rostest(test/rostest/jacobian_sweep.test)
 
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
 endif()
@@ -151,4 +181,7 @@ if(benchmark_FOUND)
   add_executable(${PROJECT_NAME}_vision_bench bench/vision_bench.cpp)
   target_link_libraries(${PROJECT_NAME}_vision_bench ${PROJECT_NAME}_core benchmark::benchmark)
   install(TARGETS ${PROJECT_NAME}_vision_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  add_executable(${PROJECT_NAME}_jacobian_bench bench/jacobian_bench.cpp)
+  target_link_libraries(${PROJECT_NAME}_jacobian_bench ${PROJECT_NAME}_core benchmark::benchmark)
+  install(TARGETS ${PROJECT_NAME}_jacobian_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()

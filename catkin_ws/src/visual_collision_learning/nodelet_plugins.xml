@@ -16,6 +16,12 @@
     <description>Pairs features before and after each small command, matches them, clusters [v; p] by mean
       shift and publishes the cluster that moved most as the body (paper Sec. 3.1).</description>
   </class>
+  <class name="visual_collision_learning/JacobianEstimator"
+         type="visual_collision_learning::JacobianEstimatorNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>Image-Jacobian grid over joint space from body observations (paper Sec. 3.2), with an
+      optional Broyden refinement from every later command.</description>
+  </class>
   <class name="visual_collision_learning/ExperimentDriver"
          type="visual_collision_learning::ExperimentDriverNodelet"
          base_class_type="nodelet::Nodelet">

@@ -30,6 +30,7 @@
   <depend>tf2_ros</depend>
   <depend>tf2_msgs</depend>
   <depend>eigen</depend>
+  <depend>visp</depend>
   <depend>bullet</depend>
   <depend>libopencv-dev</depend>
   <depend>libosmesa6-dev</depend>

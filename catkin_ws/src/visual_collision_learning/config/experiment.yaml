@@ -8,6 +8,25 @@ experiment_driver:
     min_step: 0.0349          # 2 deg
     max_step: 0.0873          # 5 deg
     body_timeout: 10.0
+  jacobian_learning:          # paper Sec. 4.2: n1 x n2 grid postures, four tests each, then held-out commands
+    n1: 11
+    n2: 11
+    dq: [0.0872665, 0.1745329]  # the tests: +-5 deg on q1, +-10 deg on q2
+    held_out: 40
+
+jacobian_estimator:
+  grid:                       # must match the driver's sweep (the scene's joint range)
+    n1: 11
+    n2: 11
+    q_min: [0.0, 0.8726646]
+    q_max: [0.8726646, 2.6179939]
+  assign_tolerance: 0.001     # a sample belongs to a node when its command starts within this of it [rad]
+  min_samples: 3
+  max_condition: 1000.0
+  online:                     # beyond the paper: Broyden updates from every command off the grid
+    enabled: true
+    alpha: 0.5
+    mode: nearest
 
 feature_extractor:
   contrast_threshold: 0.04
@@ -34,7 +53,7 @@ body_detector:
     position_bandwidth_px: 50.0
   min_cluster_size: 5
   min_motion_px: 1.0
-  max_joint_step: 0.1         # larger commands reposition the arm and are not body probes
+  max_joint_step: 0.2         # larger commands reposition the arm and are not body probes (tests reach 10 deg)
 
 evaluator:
   near_link_px: 15.0          # "around the link"

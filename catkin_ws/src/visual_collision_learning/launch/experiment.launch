@@ -25,9 +25,14 @@
         args="load visual_collision_learning/BodyDetector $(arg manager) --no-bond" output="screen">
     <param name="noise_store_path" value="$(arg results_dir)/models/noise_features.yml"/>
   </node>
+  <node pkg="nodelet" type="nodelet" name="jacobian_estimator"
+        args="load visual_collision_learning/JacobianEstimator $(arg manager) --no-bond" output="screen">
+    <param name="model_path" value="$(arg results_dir)/models/jacobian.yml"/>
+  </node>
   <node pkg="nodelet" type="nodelet" name="evaluator"
         args="load visual_collision_learning/Evaluator $(arg manager) --no-bond" output="screen">
     <param name="results_dir" value="$(arg results_dir)"/>
+    <rosparam command="load" file="$(arg scene)" ns="scene"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="experiment_driver"
         args="load visual_collision_learning/ExperimentDriver $(arg manager) --no-bond" output="screen">

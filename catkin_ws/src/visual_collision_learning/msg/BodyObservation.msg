@@ -5,7 +5,8 @@ bool found
 string reason               # why not, when not found
 geometry_msgs/Point position   # cluster centroid, pixels (z = 0)
 uint32[] members            # keypoint indices (into the after-frame's FeatureFrame) of the body cluster
-float64 mean_displacement   # pixels
+float64 mean_displacement   # pixels: mean |v_i| over the members (the Eq. 2 score)
+geometry_msgs/Vector3 displacement  # pixels: mean v_i over the members (z = 0), the body's motion
 uint32 matched
 uint32 unmatched
 uint32[] unmatched_indices  # after-frame keypoints without a match

@@ -45,8 +45,8 @@ const JacobianCell& JacobianGrid::cell(int i, int j) const {
 
 void JacobianGrid::setCell(int i, int j, const JacobianCell& cell) {
   if (i < 0 || i >= spec_.n1 || j < 0 || j >= spec_.n2) {
-    throw std::out_of_range("JacobianGrid::setCell: " + cellName(i, j) + " is outside the " +
-                            std::to_string(spec_.n1) + " x " + std::to_string(spec_.n2) + " grid");
+    throw std::out_of_range("JacobianGrid::setCell: " + cellName(i, j) + " is outside the " + std::to_string(spec_.n1) +
+                            " x " + std::to_string(spec_.n2) + " grid");
   }
   if (cell.valid && !cell.J.allFinite()) {
     throw std::invalid_argument("JacobianGrid::setCell: cell " + cellName(i, j) + " is valid but its J is not finite");

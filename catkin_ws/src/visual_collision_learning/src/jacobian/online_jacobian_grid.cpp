@@ -39,7 +39,8 @@ OnlineUpdateResult OnlineJacobianGrid::update(const Eigen::Vector2d& q, const Ei
 
   auto apply = [&](int i, int j, double alpha) {
     JacobianCell c = grid_.cell(i, j);
-    if (!c.valid || alpha <= 0.0) return;
+    // Weights below 1e-9 are rounding left over at a node (the lookup snaps them away too): not an update.
+    if (!c.valid || alpha <= 1e-9 * params_.alpha) return;
     c.J = broydenUpdate(c.J, dq, dx, alpha, params_.min_step_rad);
     ++c.online_updates;
     grid_.setCell(i, j, c);

@@ -10,6 +10,12 @@
 #include "visual_collision_learning/FeatureFrame.h"
 #include "visual_collision_learning/FeatureMatches.h"
 #include "visual_collision_learning/GroundTruthState.h"
+#include "visual_collision_learning/JacobianGrid.h"
+#include "visual_collision_learning/JacobianPrediction.h"
+#include "visual_collision_learning/StepResult.h"
+#include "visual_collision_learning/experiment/jacobian_evaluation.h"
+#include "visual_collision_learning/sim/arm_kinematics.h"
+#include "visual_collision_learning/sim/pinhole_camera.h"
 #include "visual_collision_learning/experiment/body_evaluation.h"
 #include "visual_collision_learning/experiment/json.h"
 
@@ -25,6 +31,8 @@
 #include <std_msgs/String.h>
 
 #include <algorithm>
+#include <cmath>
+#include <memory>
 #include <chrono>
 #include <deque>
 #include <map>
@@ -109,11 +117,13 @@ class EvaluatorNodelet : public nodelet::Nodelet {
   void drain();
   bool judgeBody(const BodyObservation& body);
   bool judgeMatches(const FeatureMatches& matches);
+  void recordTrueJacobian(const BodyObservation& body, const cv::Mat& labels);
+  experiment::Json jacobianBlock();
   void writeMetrics();
 
   // Subscriptions
   ros::Subscriber labels_sub_, depth_sub_, truth_sub_, info_sub_, features_sub_, body_sub_, compare_sub_,
-      matches_sub_, image_sub_, status_sub_;
+      matches_sub_, image_sub_, status_sub_, step_sub_, grid_sub_, online_sub_, prediction_sub_;
 
   // Publications
   ros::Publisher written_pub_, verdict_pub_;
@@ -132,7 +142,18 @@ class EvaluatorNodelet : public nodelet::Nodelet {
   std::deque<FeatureMatchesConstPtr> pending_matches_;
   std::map<std::string, std::map<std::uint32_t, experiment::BodyVerdict>> verdicts_;  // by matcher, command id
   std::map<std::string, std::map<std::uint32_t, experiment::HandMatchCounts>> hand_;
-  std::set<std::uint32_t> probes_;
+  std::map<std::string, std::set<std::uint32_t>> probes_;  // by phase
+  // Jacobian ground truth: the exact Jacobian of the 3-D point under each observed body, at q before.
+  struct TrueJacobianSample {
+    Eigen::Vector2d q;
+    Eigen::Matrix2d J;
+  };
+  std::map<std::uint32_t, TrueJacobianSample> true_jacobians_;
+  std::map<std::uint32_t, StepResultConstPtr> steps_;
+  std::map<std::uint32_t, JacobianPredictionConstPtr> predictions_;
+  JacobianGridConstPtr grid_, online_grid_;
+  std::unique_ptr<sim::ArmKinematics> kinematics_;
+  sim::StereoRig rig_;
   std::vector<double> feature_ms_, body_ms_, bare_sift_ms_;
   std::map<std::string, ExperimentStatusConstPtr> phase_status_;
   ExperimentStatusConstPtr last_status_;
@@ -153,6 +174,10 @@ void EvaluatorNodelet::onInit() {
     p.get("match_tolerance_px", match_tolerance_px_);
     p.get("primary_matcher", primary_matcher_);
     p.get("bare_sift_every", bare_sift_every_);
+    ParamReader scene_params = p.child("scene");  // ground truth: the evaluator may know the arm
+    const sim::SceneConfig scene = readScene(scene_params);
+    kinematics_ = std::make_unique<sim::ArmKinematics>(scene.arm);
+    rig_ = sim::makeStereoRig(scene.camera);
     if (!(near_px_ > 0 && near_px_ < 200)) throw ParamError(p.fullName("near_link_px") + ": must be in (0, 200) px");
     if (!(match_tolerance_px_ > 0 && match_tolerance_px_ < 50)) throw ParamError(p.fullName("match_tolerance_px") + ": must be in (0, 50) px");
     if (bare_sift_every_ < 0) throw ParamError(p.fullName("bare_sift_every") + ": must be >= 0 (0 = never)");
@@ -197,6 +222,23 @@ void EvaluatorNodelet::onInit() {
   matches_sub_ = nh.subscribe("body_detector/matches", 50, &EvaluatorNodelet::onMatches, this);
   image_sub_ = nh.subscribe("stereo/left/image_raw", 2, &EvaluatorNodelet::onImage, this);
   status_sub_ = nh.subscribe("experiment/status", 20, &EvaluatorNodelet::onStatus, this);
+  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, [this](const StepResultConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    steps_[m->id] = m;
+  });
+  grid_sub_ = nh.subscribe<JacobianGrid>("jacobian_grid", 2, [this](const JacobianGridConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    grid_ = m;
+  });
+  online_sub_ = nh.subscribe<JacobianGrid>("jacobian_estimator/online_grid", 2, [this](const JacobianGridConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    online_grid_ = m;
+  });
+  prediction_sub_ = nh.subscribe<JacobianPrediction>("jacobian_estimator/predictions", 50,
+                                                     [this](const JacobianPredictionConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    predictions_[m->id] = m;
+  });
   NODELET_INFO("evaluator ready: results in %s", results_dir_.c_str());
 }
 
@@ -266,6 +308,7 @@ bool EvaluatorNodelet::judgeBody(const BodyObservation& body) {
   verdict->distance_px = v.distance_px;
   verdict_pub_.publish(BodyVerdictConstPtr(verdict));
   verdicts_[body.matcher][body.id] = v;
+  if (body.found && body.matcher == primary_matcher_) recordTrueJacobian(body, cv->image);
   return true;
 }
 
@@ -303,15 +346,98 @@ bool EvaluatorNodelet::judgeMatches(const FeatureMatches& m) {
   return true;
 }
 
+void EvaluatorNodelet::recordTrueJacobian(const BodyObservation& body, const cv::Mat& labels) {
+  const auto step = steps_.find(body.id);
+  const sensor_msgs::ImageConstPtr* depth = depth_.get(static_cast<std::int64_t>(body.header.stamp.toNSec()));
+  if (step == steps_.end() || !depth || step->second->q_before.size() != 2 || step->second->q_after.size() != 2) return;
+  const int u = static_cast<int>(std::lround(body.position.x)), r = static_cast<int>(std::lround(body.position.y));
+  if (u < 0 || r < 0 || u >= labels.cols || r >= labels.rows) return;
+  const int link = labels.at<std::uint8_t>(r, u);
+  if (link != 1 && link != 2) return;  // the body position is off the arm: no surface point to follow
+  const float z = cv_bridge::toCvShare(*depth, sensor_msgs::image_encodings::TYPE_32FC1)->image.at<float>(r, u);
+  if (!std::isfinite(z)) return;
+  const Eigen::Vector2d q_after(step->second->q_after[0], step->second->q_after[1]);
+  const Eigen::Vector2d q_before(step->second->q_before[0], step->second->q_before[1]);
+  const sim::ArmPoses after = kinematics_->poses(q_after);
+  const Eigen::Vector3d world = rig_.left.backProject(body.position.x, body.position.y, z);
+  const Eigen::Vector3d in_link = (link == 1 ? after.link1 : after.link2).inverse() * world;
+  true_jacobians_[body.id] = {q_before, experiment::trueImageJacobian(*kinematics_, rig_.left, link, in_link, q_before)};
+}
+
+experiment::Json EvaluatorNodelet::jacobianBlock() {
+  using experiment::Json;
+  Json block = Json::object();
+  const std::set<std::uint32_t>& learn = probes_["jacobian_learning"];
+  const std::uint32_t n1 = grid_->n1, n2 = grid_->n2;
+  const Eigen::Vector2d q_min(grid_->q_min[0], grid_->q_min[1]), q_max(grid_->q_max[0], grid_->q_max[1]);
+  const Eigen::Vector2d step = (q_max - q_min).cwiseQuotient(Eigen::Vector2d(n1 - 1, n2 - 1));
+  std::vector<double> errors;
+  Json cell_errors = Json::array();
+  int valid = 0;
+  for (std::uint32_t i = 0; i < n1; ++i) {
+    Json row = Json::array();
+    for (std::uint32_t j = 0; j < n2; ++j) {
+      const std::size_t k = i * n2 + j;
+      const Eigen::Vector2d node = q_min + Eigen::Vector2d(i * step[0], j * step[1]);
+      Eigen::Matrix2d truth = Eigen::Matrix2d::Zero();
+      int n = 0;
+      for (std::uint32_t id : learn) {
+        auto t = true_jacobians_.find(id);
+        if (t == true_jacobians_.end() || (t->second.q - node).cwiseAbs().maxCoeff() > 1e-3) continue;
+        truth += t->second.J;
+        ++n;
+      }
+      double e = std::nan("");
+      if (grid_->valid[k]) {
+        ++valid;
+        if (n > 0) {
+          Eigen::Matrix2d est;
+          est << grid_->J[4 * k], grid_->J[4 * k + 1], grid_->J[4 * k + 2], grid_->J[4 * k + 3];
+          e = experiment::relativeError(est, truth / n);
+          errors.push_back(e);
+        }
+      }
+      row.push_back(e);
+    }
+    cell_errors.push_back(row);
+  }
+  std::sort(errors.begin(), errors.end());
+  auto pct = [&](double p) { return errors.empty() ? std::nan("") : errors[std::min(errors.size() - 1, static_cast<std::size_t>(p * errors.size()))]; };
+  block["cells"] = static_cast<int>(n1 * n2);
+  block["valid_cells"] = valid;
+  block["cells_with_truth"] = static_cast<int>(errors.size());
+  block["median_rel_error"] = errors.empty() ? std::nan("") : errors[errors.size() / 2];
+  block["p90_rel_error"] = pct(0.9);
+  // Held-out commands: the prediction J(q) dq against the displacement the body detector saw.
+  std::vector<double> batch, online;
+  for (std::uint32_t id : probes_["jacobian_prediction"]) {
+    auto p = predictions_.find(id);
+    if (p == predictions_.end()) continue;
+    const Eigen::Vector2d obs(p->second->dx_observed[0], p->second->dx_observed[1]);
+    const Eigen::Vector2d b(p->second->dx_batch[0], p->second->dx_batch[1]);
+    const Eigen::Vector2d o(p->second->dx_online[0], p->second->dx_online[1]);
+    if (obs.norm() < 1e-9) continue;
+    if (b.allFinite()) batch.push_back((b - obs).norm() / obs.norm());
+    if (o.allFinite()) online.push_back((o - obs).norm() / obs.norm());
+  }
+  block["held_out"] = static_cast<int>(batch.size());
+  block["prediction_median_rel_error"] = median(batch);
+  block["online_prediction_median_rel_error"] = median(online);
+  block["online_predictions"] = static_cast<int>(online.size());
+  block["cell_rel_error"] = cell_errors;
+  return block;
+}
+
 void EvaluatorNodelet::onStatus(const ExperimentStatusConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
   last_status_ = msg;
   if (msg->phase_done) phase_status_[msg->phase] = msg;
   if (msg->probe_id != 0) {
-    probes_.insert(msg->probe_id);
-    if (probes_.size() % 10 == 0) {
-      const BodyTally t = tally(verdicts_[primary_matcher_], probes_);
-      const MatchTally h = tally(hand_[primary_matcher_], probes_);
+    std::set<std::uint32_t>& probes = probes_[msg->phase];
+    probes.insert(msg->probe_id);
+    if (msg->phase == "body_acquisition" && probes.size() % 10 == 0) {
+      const BodyTally t = tally(verdicts_[primary_matcher_], probes);
+      const MatchTally h = tally(hand_[primary_matcher_], probes);
       NODELET_INFO("[evaluator] %s %u/%u: body found %.1f%%, around link %.1f%%, on link %.1f%%; hand matches right %.1f%%",
                    msg->phase.c_str(), msg->index, msg->total, 100.0 * rate(t.found, t.poses),
                    100.0 * rate(t.near, t.poses), 100.0 * rate(t.on, t.poses),
@@ -358,23 +484,25 @@ void EvaluatorNodelet::writeMetrics() {
     b["success_of_repeatable_rate"] = rate(t.counts.success, t.counts.repeatable);
     return b;
   };
-  if (!probes_.empty() && !verdicts_.empty()) {
-    Json block = bodyBlock(tally(verdicts_[primary_matcher_], probes_));
+  const std::set<std::uint32_t>& body_probes = probes_["body_acquisition"];
+  if (!body_probes.empty() && !verdicts_.empty()) {
+    Json block = bodyBlock(tally(verdicts_[primary_matcher_], body_probes));
     block["matcher"] = primary_matcher_;
     Json by = Json::object();
-    for (const auto& kv : verdicts_) by[kv.first] = bodyBlock(tally(kv.second, probes_));
+    for (const auto& kv : verdicts_) by[kv.first] = bodyBlock(tally(kv.second, body_probes));
     block["by_matcher"] = by;
     root["body_extraction"] = block;
   }
-  if (!probes_.empty() && !hand_.empty()) {
-    Json block = matchBlock(tally(hand_[primary_matcher_], probes_));
+  if (!body_probes.empty() && !hand_.empty()) {
+    Json block = matchBlock(tally(hand_[primary_matcher_], body_probes));
     block["matcher"] = primary_matcher_;
     block["tolerance_px"] = match_tolerance_px_;
     Json by = Json::object();
-    for (const auto& kv : hand_) by[kv.first] = matchBlock(tally(kv.second, probes_));
+    for (const auto& kv : hand_) by[kv.first] = matchBlock(tally(kv.second, body_probes));
     block["by_matcher"] = by;
     root["sift_matching"] = block;
   }
+  if (grid_ && !probes_["jacobian_learning"].empty()) root["jacobian"] = jacobianBlock();
   Json timing = Json::object();
   timing["wall_s"] = (ros::WallTime::now() - start_).toSec();
   timing["frames"] = static_cast<double>(frames_);

@@ -15,6 +15,7 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 
+#include <array>
 #include <atomic>
 #include <condition_variable>
 #include <map>
@@ -36,6 +37,8 @@ class ExperimentDriverNodelet : public nodelet::Nodelet {
   void onInit() override;
   void run();
   void runBodyAcquisition();
+  void runJacobianLearning();
+  void clearObstacles();
   /// Sends a command and waits for its arm/step; throws on timeout or shutdown.
   StepResultConstPtr command(const Eigen::Vector2d& q, std::uint8_t mode);
   /// Waits for the body observation of command `id`; nullptr on timeout.
@@ -56,6 +59,9 @@ class ExperimentDriverNodelet : public nodelet::Nodelet {
   experiment::BodyAcquisitionParams body_params_;
   double step_timeout_ = 10.0, body_timeout_ = 10.0;
   std::uint32_t seed_ = 1;
+  std::array<int, 2> grid_n_{{11, 11}};
+  std::array<double, 2> grid_dq_{{0.0872664626, 0.1745329252}};  // the paper's 5 and 10 deg
+  int held_out_ = 40;
   std::mutex mutex_;
   std::condition_variable cond_;
   std::map<std::uint32_t, StepResultConstPtr> steps_;
@@ -77,14 +83,14 @@ void ExperimentDriverNodelet::onInit() {
     seed_ = static_cast<std::uint32_t>(seed);
     std::string phases = "all";
     p.get("phases", phases);
-    if (phases == "all") phases = "body_acquisition";
+    if (phases == "all") phases = "body_acquisition,jacobian_learning";
     std::stringstream list(phases);
     for (std::string name; std::getline(list, name, ',');) {
       name.erase(0, name.find_first_not_of(" \t"));
       name.erase(name.find_last_not_of(" \t") + 1);
       if (name.empty()) continue;
-      if (name != "body_acquisition") {
-        throw ParamError(p.fullName("phases") + ": unknown phase '" + name + "' (known: body_acquisition)");
+      if (name != "body_acquisition" && name != "jacobian_learning") {
+        throw ParamError(p.fullName("phases") + ": unknown phase '" + name + "' (known: body_acquisition, jacobian_learning)");
       }
       phases_.push_back(name);
     }
@@ -104,6 +110,19 @@ void ExperimentDriverNodelet::onInit() {
     body.rejectUnknown();
     body_params_.seed = seed_;
     body_params_.validate();
+    ParamReader jac = p.child("jacobian_learning");
+    jac.get("n1", grid_n_[0]);
+    jac.get("n2", grid_n_[1]);
+    jac.get("dq", grid_dq_);
+    jac.get("held_out", held_out_);
+    jac.rejectUnknown();
+    if (grid_n_[0] < 2 || grid_n_[1] < 2 || grid_n_[0] > 100 || grid_n_[1] > 100) {
+      throw ParamError(jac.fullName("n1") + "/n2: must be in [2, 100]");
+    }
+    if (!(grid_dq_[0] > 0 && grid_dq_[1] > 0 && grid_dq_[0] < 0.5 && grid_dq_[1] < 0.5)) {
+      throw ParamError(jac.fullName("dq") + ": test displacements must be in (0, 0.5) rad");
+    }
+    if (held_out_ < 0 || held_out_ > 10000) throw ParamError(jac.fullName("held_out") + ": must be in [0, 10000]");
     p.rejectUnknown();
   } catch (const std::exception& e) {
     NODELET_FATAL("invalid parameter %s", e.what());
@@ -197,6 +216,7 @@ void ExperimentDriverNodelet::run() {
       phase_start_ = ros::WallTime::now();
       phase_commands_ = 0;
       if (phase == "body_acquisition") runBodyAcquisition();
+      if (phase == "jacobian_learning") runJacobianLearning();
     }
     publishStatus(phases_.back(), 0, 0, true, true);
     NODELET_INFO("experiment done: %zu phase(s)", phases_.size());
@@ -206,9 +226,8 @@ void ExperimentDriverNodelet::run() {
   }
 }
 
-void ExperimentDriverNodelet::runBodyAcquisition() {
-  const std::vector<experiment::BodyProbe> plan = experiment::makeBodyAcquisitionPlan(body_params_);
-  SetObstacles clear;  // the phase runs in the obstacle-free scene
+void ExperimentDriverNodelet::clearObstacles() {
+  SetObstacles clear;
   if (set_obstacles_.waitForExistence(ros::Duration(5.0))) {
     if (!set_obstacles_.call(clear) || !clear.response.success) {
       throw std::runtime_error("sim/set_obstacles refused to clear the scene: " + clear.response.message);
@@ -216,6 +235,62 @@ void ExperimentDriverNodelet::runBodyAcquisition() {
   } else {
     NODELET_WARN("no sim/set_obstacles service (a real arm?): make sure the workspace is clear");
   }
+}
+
+void ExperimentDriverNodelet::runJacobianLearning() {
+  clearObstacles();
+  const Eigen::Vector2d q_min(body_params_.q_min[0], body_params_.q_min[1]);
+  const Eigen::Vector2d q_max(body_params_.q_max[0], body_params_.q_max[1]);
+  const Eigen::Vector2d step((q_max - q_min).cwiseQuotient(Eigen::Vector2d(grid_n_[0] - 1, grid_n_[1] - 1)));
+  const auto nodes = static_cast<std::uint32_t>(grid_n_[0] * grid_n_[1]);
+  const auto total = nodes + static_cast<std::uint32_t>(held_out_);
+  std::uint32_t done = 0;
+  publishStatus("jacobian_learning", 0, total, false, false);
+  for (int i = 0; i < grid_n_[0] && running(); ++i) {
+    for (int j = 0; j < grid_n_[1] && running(); ++j) {
+      const Eigen::Vector2d node = q_min + Eigen::Vector2d(i * step[0], j * step[1]);
+      // The paper's four tests, +-dq on each joint, returning to the node between tests. On a joint limit
+      // the outward test would be clamped to nothing: it becomes a half-size inward one instead.
+      std::vector<Eigen::Vector2d> tests;
+      for (int axis = 0; axis < 2; ++axis) {
+        for (int sign : {1, -1}) {
+          Eigen::Vector2d dq = Eigen::Vector2d::Zero();
+          dq[axis] = sign * grid_dq_[axis];
+          if (node[axis] + dq[axis] > q_max[axis] + 1e-9 || node[axis] + dq[axis] < q_min[axis] - 1e-9) dq[axis] *= -0.5;
+          tests.push_back(dq);
+        }
+      }
+      for (const Eigen::Vector2d& dq : tests) {
+        command(node, MotorCommand::ABSOLUTE);
+        const StepResultConstPtr probe = command(dq, MotorCommand::RELATIVE);
+        if (!waitBody(probe->id, body_timeout_)) NODELET_WARN("jacobian_learning: no body for command %u", probe->id);
+        publishStatus("jacobian_learning", done, total, false, false, probe->id);
+      }
+      ++done;
+      if (done % 11 == 0 || done == nodes) {
+        NODELET_INFO("[jacobian_learning] %u/%u grid postures (%u commands)", done, nodes, phase_commands_);
+      }
+    }
+  }
+  // Held-out commands: random postures off the grid, random small displacements, never learned from.
+  experiment::BodyAcquisitionParams held = body_params_;
+  held.poses = std::max(1, held_out_);
+  held.seed = seed_ * 7919u + 17u;
+  const std::vector<experiment::BodyProbe> plan = experiment::makeBodyAcquisitionPlan(held);
+  for (int k = 0; k < held_out_ && running(); ++k) {
+    command(plan[k].posture, MotorCommand::ABSOLUTE);
+    const StepResultConstPtr probe = command(plan[k].displacement, MotorCommand::RELATIVE);
+    waitBody(probe->id, body_timeout_);
+    ++done;
+    publishStatus("jacobian_prediction", done, total, false, false, probe->id);
+  }
+  NODELET_INFO("[jacobian_learning] %d held-out commands done", held_out_);
+  publishStatus("jacobian_learning", total, total, true, false);
+}
+
+void ExperimentDriverNodelet::runBodyAcquisition() {
+  const std::vector<experiment::BodyProbe> plan = experiment::makeBodyAcquisitionPlan(body_params_);
+  clearObstacles();  // the phase runs in the obstacle-free scene
   const auto total = static_cast<std::uint32_t>(plan.size());
   std::uint32_t found = 0;
   publishStatus("body_acquisition", 0, total, false, false);

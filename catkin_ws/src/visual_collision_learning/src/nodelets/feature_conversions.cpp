@@ -54,6 +54,9 @@ void toMessage(const vision::BodyResult& body, BodyObservation& msg) {
   msg.position.z = 0.0;
   msg.members.assign(body.member_indices.begin(), body.member_indices.end());
   msg.mean_displacement = body.mean_displacement_norm_px;
+  msg.displacement.x = body.mean_displacement_px.x;
+  msg.displacement.y = body.mean_displacement_px.y;
+  msg.displacement.z = 0.0;
   msg.matched = static_cast<std::uint32_t>(body.matched_count);
   msg.unmatched = static_cast<std::uint32_t>(body.unmatched_count);
   msg.unmatched_indices.assign(body.unmatched_after_indices.begin(), body.unmatched_after_indices.end());

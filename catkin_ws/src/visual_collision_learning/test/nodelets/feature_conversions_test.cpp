@@ -1,4 +1,5 @@
 #include "../../src/nodelets/feature_conversions.h"
+#include "../../src/nodelets/jacobian_conversions.h"
 
 #include <gtest/gtest.h>
 
@@ -48,6 +49,7 @@ TEST(FeatureConversions, BodyResultToMessage) {
   body.position = {12.5, 7.25};
   body.member_indices = {3, 5};
   body.mean_displacement_norm_px = 4.5;
+  body.mean_displacement_px = {3.0, -2.5};
   body.matched_count = 10;
   body.unmatched_count = 2;
   body.unmatched_after_indices = {0, 9};
@@ -55,7 +57,34 @@ TEST(FeatureConversions, BodyResultToMessage) {
   vcl::toMessage(body, msg);
   EXPECT_TRUE(msg.found);
   EXPECT_DOUBLE_EQ(msg.position.x, 12.5);
+  EXPECT_DOUBLE_EQ(msg.displacement.x, 3.0);
+  EXPECT_DOUBLE_EQ(msg.displacement.y, -2.5);
   EXPECT_EQ(msg.members, (std::vector<std::uint32_t>{3, 5}));
   EXPECT_EQ(msg.unmatched_indices, (std::vector<std::uint32_t>{0, 9}));
   EXPECT_EQ(msg.matched, 10u);
+}
+
+TEST(JacobianConversions, RoundTripIsExactAndSizesAreChecked) {
+  vcl::jacobian::JacobianGridSpec spec;
+  spec.n1 = 2;
+  spec.n2 = 3;
+  vcl::jacobian::JacobianGrid grid(spec);
+  vcl::jacobian::JacobianCell cell;
+  cell.J << 1.5, -2.25, 3.0, 0.125;
+  cell.valid = true;
+  cell.residual_rms_px = 0.5;
+  cell.samples = 4;
+  cell.condition = 2.0;
+  grid.setCell(1, 2, cell);
+  vcl::JacobianGrid msg;
+  vcl::toMessage(grid, msg);
+  EXPECT_EQ(msg.J.size(), 24u);
+  EXPECT_EQ(msg.J[4 * 5 + 1], -2.25);
+  const vcl::jacobian::JacobianGrid back = vcl::fromMessage(msg);
+  EXPECT_EQ(back.cell(1, 2).J, cell.J);
+  EXPECT_TRUE(back.cell(1, 2).valid);
+  EXPECT_FALSE(back.cell(0, 0).valid);
+  EXPECT_EQ(back.cell(1, 2).samples, 4);
+  msg.valid.pop_back();
+  EXPECT_THROW(vcl::fromMessage(msg), std::invalid_argument);
 }

@@ -17,8 +17,8 @@ constexpr double degToRad(double degrees) { return degrees * 3.14159265358979323
 /// With the defaults the node spacing is 5 deg on q1 and 10 deg on q2, the same as the paper's test displacements.
 /// Cells are stored row-major: index(i, j) = i * n2 + j.
 struct JacobianGridSpec {
-  int n1 = 11;  ///< nodes along q1, >= 2
-  int n2 = 11;  ///< nodes along q2, >= 2
+  int n1 = 11;                                             ///< nodes along q1, >= 2
+  int n2 = 11;                                             ///< nodes along q2, >= 2
   Eigen::Vector2d q_min{degToRad(0.0), degToRad(50.0)};    ///< lower joint limits of the grid [rad], finite
   Eigen::Vector2d q_max{degToRad(50.0), degToRad(150.0)};  ///< upper joint limits of the grid [rad], > q_min
 

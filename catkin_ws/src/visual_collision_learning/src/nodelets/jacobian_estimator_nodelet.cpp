@@ -1,0 +1,233 @@
+// Image-Jacobian grid (paper Sec. 3.2): every body observation of a small command started on a grid node
+// is a sample (dq from the joint readings, dx from the body's motion); each node's J is the least-squares
+// fit of its samples. Optionally the grid keeps learning from every later command (Broyden). Reads only
+// `arm/step` and `body`: it works on a real arm the same way.
+#include "jacobian_conversions.h"
+#include "param_reader.h"
+
+#include "visual_collision_learning/BodyObservation.h"
+#include "visual_collision_learning/JacobianGrid.h"
+#include "visual_collision_learning/JacobianPrediction.h"
+#include "visual_collision_learning/StepResult.h"
+#include "visual_collision_learning/jacobian/cell_jacobian.h"
+#include "visual_collision_learning/jacobian/jacobian_grid.h"
+#include "visual_collision_learning/jacobian/jacobian_grid_io.h"
+#include "visual_collision_learning/jacobian/online_jacobian_grid.h"
+
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+
+namespace visual_collision_learning {
+
+class JacobianEstimatorNodelet : public nodelet::Nodelet {
+ public:
+  ~JacobianEstimatorNodelet() override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (dirty_) save();
+  }
+
+ private:
+  void onInit() override;
+  void onStep(const StepResultConstPtr& msg);
+  void onBody(const BodyObservationConstPtr& msg);
+  void learn(const StepResult& step, const BodyObservation& body);
+  void publish();
+  void save();
+
+  // Subscriptions
+  ros::Subscriber step_sub_, body_sub_;
+
+  // Publications
+  ros::Publisher grid_pub_, online_pub_, prediction_pub_;
+  ros::WallTimer save_timer_;
+
+  // Processing state
+  std::mutex mutex_;
+  jacobian::JacobianGrid grid_;
+  jacobian::CellJacobianParams cell_params_;
+  std::vector<std::vector<Eigen::Vector2d>> dq_, dx_;  // samples per node
+  std::unique_ptr<jacobian::OnlineJacobianGrid> online_;
+  jacobian::OnlineJacobianParams online_params_;
+  bool online_enabled_ = false;
+  double assign_tolerance_ = 1e-3;
+  int min_samples_ = 4;
+  std::string model_path_;
+  bool dirty_ = false;
+  std::map<std::uint32_t, StepResultConstPtr> steps_;
+  std::map<std::uint32_t, BodyObservationConstPtr> bodies_;
+};
+
+void JacobianEstimatorNodelet::onInit() {
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  jacobian::JacobianGridSpec spec;
+  std::string load_path;
+  try {
+    ParamReader p = ParamReader::fromNodeHandle(pnh);
+    ParamReader g = p.child("grid");
+    g.get("n1", spec.n1);
+    g.get("n2", spec.n2);
+    std::array<double, 2> q_min{{spec.q_min[0], spec.q_min[1]}}, q_max{{spec.q_max[0], spec.q_max[1]}};
+    g.get("q_min", q_min);
+    g.get("q_max", q_max);
+    g.rejectUnknown();
+    spec.q_min = Eigen::Vector2d(q_min[0], q_min[1]);
+    spec.q_max = Eigen::Vector2d(q_max[0], q_max[1]);
+    spec.validate();
+    p.get("assign_tolerance", assign_tolerance_);
+    if (!(assign_tolerance_ > 0 && assign_tolerance_ < 0.5)) throw ParamError(p.fullName("assign_tolerance") + ": must be in (0, 0.5) rad");
+    p.get("min_samples", min_samples_);
+    if (min_samples_ < 2 || min_samples_ > 1000) throw ParamError(p.fullName("min_samples") + ": must be in [2, 1000]");
+    p.get("max_condition", cell_params_.max_condition);
+    cell_params_.validate();
+    ParamReader online = p.child("online");
+    online.get("enabled", online_enabled_);
+    online.get("alpha", online_params_.alpha);
+    std::string mode = "nearest";
+    online.get("mode", mode);
+    if (mode != "nearest" && mode != "bilinear") throw ParamError(online.fullName("mode") + ": must be nearest or bilinear");
+    online_params_.mode = mode == "nearest" ? jacobian::OnlineUpdateMode::kNearest : jacobian::OnlineUpdateMode::kBilinear;
+    online.rejectUnknown();
+    online_params_.validate();
+    p.get("model_path", model_path_);
+    p.get("load_model", load_path);
+    p.rejectUnknown();
+  } catch (const std::exception& e) {
+    NODELET_FATAL("invalid parameter %s", e.what());
+    throw;
+  }
+  grid_ = jacobian::JacobianGrid(spec);
+  dq_.assign(spec.cellCount(), {});
+  dx_.assign(spec.cellCount(), {});
+  if (!load_path.empty()) {
+    try {
+      grid_ = jacobian::loadJacobianGrid(load_path);
+      dq_.assign(grid_.spec().cellCount(), {});
+      dx_.assign(grid_.spec().cellCount(), {});
+      NODELET_INFO("loaded %s: %d of %d cells valid", load_path.c_str(), grid_.validCellCount(), grid_.spec().cellCount());
+    } catch (const std::exception& e) {
+      // Keep the file as it is (it may be repaired by hand) and learn from scratch.
+      NODELET_ERROR("%s; learning the grid from scratch", e.what());
+      if (model_path_ == load_path) model_path_.clear();
+    }
+  }
+  if (online_enabled_ && grid_.validCellCount() > 0) online_ = std::make_unique<jacobian::OnlineJacobianGrid>(grid_, online_params_);
+
+  grid_pub_ = nh.advertise<JacobianGrid>("jacobian_grid", 1, true);
+  online_pub_ = pnh.advertise<JacobianGrid>("online_grid", 1, true);
+  prediction_pub_ = pnh.advertise<JacobianPrediction>("predictions", 50);
+  step_sub_ = nh.subscribe("arm/step", 50, &JacobianEstimatorNodelet::onStep, this);
+  body_sub_ = nh.subscribe("body", 50, &JacobianEstimatorNodelet::onBody, this);
+  // Saving after every sample would rewrite the file a thousand times per sweep: once a second is plenty.
+  save_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (dirty_) save();
+  });
+  publish();
+  NODELET_INFO("jacobian estimator ready: %d x %d grid over q1 [%.3f, %.3f], q2 [%.3f, %.3f] rad, online %s",
+               spec.n1, spec.n2, spec.q_min[0], spec.q_max[0], spec.q_min[1], spec.q_max[1], online_enabled_ ? "on" : "off");
+}
+
+void JacobianEstimatorNodelet::onStep(const StepResultConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto body = bodies_.find(msg->id);
+  if (body != bodies_.end()) {
+    learn(*msg, *body->second);
+    bodies_.erase(body);
+    return;
+  }
+  steps_[msg->id] = msg;
+  while (steps_.size() > 64) steps_.erase(steps_.begin());
+}
+
+void JacobianEstimatorNodelet::onBody(const BodyObservationConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto step = steps_.find(msg->id);
+  if (step != steps_.end()) {
+    learn(*step->second, *msg);
+    steps_.erase(step);
+    return;
+  }
+  bodies_[msg->id] = msg;
+  while (bodies_.size() > 64) bodies_.erase(bodies_.begin());
+}
+
+void JacobianEstimatorNodelet::learn(const StepResult& step, const BodyObservation& body) {
+  if (!body.found || !step.accepted || step.q_before.size() != 2 || step.q_after.size() != 2) return;
+  const Eigen::Vector2d q(step.q_before[0], step.q_before[1]);
+  const Eigen::Vector2d dq = Eigen::Vector2d(step.q_after[0], step.q_after[1]) - q;
+  const Eigen::Vector2d dx(body.displacement.x, body.displacement.y);
+  if (dq.norm() < 1e-9) return;  // blocked: not a sample of the free-motion model (Eq. 5)
+
+  JacobianPredictionPtr prediction = boost::make_shared<JacobianPrediction>();
+  prediction->header = body.header;
+  prediction->id = step.id;
+  prediction->q = {q[0], q[1]};
+  prediction->dq = {dq[0], dq[1]};
+  prediction->dx_observed = {dx[0], dx[1]};
+  const jacobian::JacobianLookup batch = grid_.lookup(q);
+  const Eigen::Vector2d batch_dx = batch.valid ? Eigen::Vector2d(batch.J * dq) : Eigen::Vector2d::Constant(std::nan(""));
+  prediction->dx_batch = {batch_dx[0], batch_dx[1]};
+  prediction->dx_online = {std::nan(""), std::nan("")};
+  if (online_) {
+    const jacobian::JacobianLookup o = online_->lookup(q);
+    if (o.valid) prediction->dx_online = {(o.J * dq)[0], (o.J * dq)[1]};
+  }
+
+  const Eigen::Vector2i node = grid_.nearestNode(q);
+  const jacobian::JacobianGridSpec& spec = grid_.spec();
+  prediction->assigned = (q - spec.nodePosture(node[0], node[1])).cwiseAbs().maxCoeff() <= assign_tolerance_;
+  if (prediction->assigned) {
+    const int k = spec.index(node[0], node[1]);
+    dq_[k].push_back(dq);
+    dx_[k].push_back(dx);
+    if (static_cast<int>(dq_[k].size()) >= min_samples_) {
+      const jacobian::CellJacobianResult r = jacobian::estimateCellJacobian(dq_[k], dx_[k], cell_params_);
+      grid_.setCell(node[0], node[1], jacobian::JacobianCell::fromEstimate(r));
+      if (!r.valid) NODELET_WARN("cell (%d, %d) invalid: %s", node[0], node[1], r.reason.c_str());
+      if (online_enabled_ && grid_.validCellCount() == spec.cellCount()) {
+        online_ = std::make_unique<jacobian::OnlineJacobianGrid>(grid_, online_params_);  // restarts from the batch
+      }
+      dirty_ = true;
+      publish();
+    }
+  } else if (online_) {
+    online_->update(q, dq, dx);  // after the prediction above, so that it was made without this sample
+    JacobianGridPtr msg = boost::make_shared<JacobianGrid>();
+    toMessage(online_->grid(), *msg);
+    msg->header.stamp = ros::Time::now();
+    msg->source = "online";
+    online_pub_.publish(JacobianGridConstPtr(msg));
+  }
+  prediction_pub_.publish(JacobianPredictionConstPtr(prediction));
+}
+
+void JacobianEstimatorNodelet::publish() {
+  JacobianGridPtr msg = boost::make_shared<JacobianGrid>();
+  toMessage(grid_, *msg);
+  msg->header.stamp = ros::Time::now();
+  msg->source = "batch";
+  grid_pub_.publish(JacobianGridConstPtr(msg));
+}
+
+void JacobianEstimatorNodelet::save() {
+  dirty_ = false;
+  if (model_path_.empty()) return;
+  try {
+    const std::filesystem::path parent = std::filesystem::path(model_path_).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+    jacobian::saveJacobianGrid(grid_, model_path_);
+  } catch (const std::exception& e) {
+    NODELET_ERROR("cannot save the Jacobian grid: %s", e.what());
+  }
+}
+
+}  // namespace visual_collision_learning
+
+PLUGINLIB_EXPORT_CLASS(visual_collision_learning::JacobianEstimatorNodelet, nodelet::Nodelet)

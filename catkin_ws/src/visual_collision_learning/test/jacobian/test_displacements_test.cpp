@@ -1,0 +1,40 @@
+#include "visual_collision_learning/jacobian/test_displacements.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace jac = visual_collision_learning::jacobian;
+
+TEST(TestDisplacements, DefaultsAreThePapersFour) {
+  const auto dq = jac::defaultTestDisplacements();
+  ASSERT_EQ(dq.size(), 4u);
+  const double d1 = 5.0 * M_PI / 180.0;  // 0.0872664625997 rad
+  const double d2 = 10.0 * M_PI / 180.0;
+  EXPECT_DOUBLE_EQ(dq[0][0], d1);
+  EXPECT_EQ(dq[0][1], 0.0);
+  EXPECT_DOUBLE_EQ(dq[1][0], -d1);
+  EXPECT_EQ(dq[1][1], 0.0);
+  EXPECT_EQ(dq[2][0], 0.0);
+  EXPECT_DOUBLE_EQ(dq[2][1], d2);
+  EXPECT_EQ(dq[3][0], 0.0);
+  EXPECT_DOUBLE_EQ(dq[3][1], -d2);
+}
+
+TEST(TestDisplacements, AxisDisplacementsAreSymmetric) {
+  const auto dq = jac::axisTestDisplacements(0.1, 0.2);
+  ASSERT_EQ(dq.size(), 4u);
+  EXPECT_EQ(dq[0], Eigen::Vector2d(0.1, 0.0));
+  EXPECT_EQ(dq[1], Eigen::Vector2d(-0.1, 0.0));
+  EXPECT_EQ(dq[2], Eigen::Vector2d(0.0, 0.2));
+  EXPECT_EQ(dq[3], Eigen::Vector2d(0.0, -0.2));
+}
+
+TEST(TestDisplacements, NonPositiveOrNonFiniteStepsThrow) {
+  EXPECT_THROW(jac::axisTestDisplacements(0.0, 0.1), std::invalid_argument);
+  EXPECT_THROW(jac::axisTestDisplacements(0.1, -0.1), std::invalid_argument);
+  EXPECT_THROW(jac::axisTestDisplacements(std::numeric_limits<double>::quiet_NaN(), 0.1), std::invalid_argument);
+  EXPECT_THROW(jac::axisTestDisplacements(0.1, std::numeric_limits<double>::infinity()), std::invalid_argument);
+}
