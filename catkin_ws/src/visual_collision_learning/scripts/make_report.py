@@ -65,7 +65,42 @@ def matching_table(m):
     for key, label in [('success_rate', 'success (within %.0f px)' % sm.get('tolerance_px', 3)),
                        ('no_match_rate', 'failure 1: no match'), ('wrong_match_rate', 'failure 2: wrong match')]:
         rows.append('| %s | %s | ' % (label, pct(p[key])) + ' | '.join(pct(sm['by_matcher'][c][key]) for c in cols) + ' |')
+    rows.append('| ceiling: SIFT re-detected the point (within the tolerance) | — | ' +
+                ' | '.join(pct(sm['by_matcher'][c].get('repeatable_rate')) for c in cols) + ' |')
+    rows.append('| success among re-detected points | — | ' +
+                ' | '.join(pct(sm['by_matcher'][c].get('success_of_repeatable_rate')) for c in cols) + ' |')
     return rows
+
+
+def jacobian_table(m):
+    j = m.get('jacobian')
+    if not j:
+        return []
+    rows = ['| image-Jacobian grid (Sec. 3.2) | paper | target | ours, batch | ours, batch + Broyden |', '|---|---|---|---|---|']
+    rows.append('| cells valid | 11 x 11 grid, no figure | all | %d / %d | |' % (j['valid_cells'], j['cells']))
+    rows.append('| median relative error vs the true Jacobian | — | ≤ 10 %% | %s | |' % pct(j.get('median_rel_error')))
+    rows.append('| 90th percentile relative error | — | ≤ 25 %% | %s | |' % pct(j.get('p90_rel_error')))
+    rows.append('| held-out prediction J(q) dq, median relative error (%d commands) | — | ≤ 15 %% | %s | %s |' %
+                (j.get('held_out', 0), pct(j.get('prediction_median_rel_error')),
+                 pct(j.get('online_prediction_median_rel_error'))))
+    return rows
+
+
+def jacobian_figure(m, path):
+    j = m.get('jacobian')
+    if not j or not j.get('cell_rel_error'):
+        return False
+    err = np.array([[np.nan if v is None else v for v in row] for row in j['cell_rel_error']], dtype=float)
+    fig, ax = plt.subplots(figsize=(6, 5))
+    im = ax.imshow(err.T, origin='lower', cmap='magma_r', vmin=0, vmax=max(0.3, np.nanmax(err) if np.isfinite(err).any() else 0.3))
+    ax.set_xlabel('q1 node i')
+    ax.set_ylabel('q2 node j')
+    ax.set_title('|J_est - J_true|_F / |J_true|_F per cell')
+    fig.colorbar(im, ax=ax)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return True
 
 
 def timing_table(m):
@@ -146,11 +181,13 @@ def main():
     lines = ['# visual_collision_learning: results', '',
              'Seed %d; phases: %s.%s' % (m.get('seed', 0), ', '.join(m.get('phases', [])),
                                          ' **The run was aborted: see the console.**' if m.get('aborted') else ''), '']
-    for table in (body_table(m), matching_table(m), timing_table(m)):
+    for table in (body_table(m), matching_table(m), jacobian_table(m), timing_table(m)):
         if table:
             lines += table + ['']
     if bar_figure(m, os.path.join(figures, 'paper_vs_ours.png')):
         lines += ['![paper vs ours](figures/paper_vs_ours.png)', '']
+    if jacobian_figure(m, os.path.join(figures, 'jacobian_error.png')):
+        lines += ['![Jacobian error over the grid](figures/jacobian_error.png)', '']
     for name in saved:
         lines += ['![body detection: matched blue, unmatched red, body cluster outlined](figures/%s)' % name]
     text = '\n'.join(lines) + '\n'

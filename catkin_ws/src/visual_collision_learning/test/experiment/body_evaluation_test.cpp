@@ -59,8 +59,9 @@ TEST(HandMatching, CountsSuccessNoMatchAndWrong) {
   EXPECT_EQ(c.success, 1);
   EXPECT_EQ(c.wrong, 1);
   EXPECT_EQ(c.no_match, 1);
-  // After keypoints at (56, 36) and (58, 38) are where points 0 and 2 went; point 1's spot (57, 37) is empty.
-  EXPECT_EQ(c.repeatable, 2);
+  // Points 0 and 2 went to after keypoints (56, 36) and (58, 38); point 1 went to (57, 37), 1.4 px from
+  // (56, 36): re-detected as far as a 3 px tolerance can tell, though matched to (30, 30).
+  EXPECT_EQ(c.repeatable, 3);
 }
 
 TEST(HandMatching, SkipsPointsWithoutDepth) {

@@ -43,13 +43,15 @@ class BodyDetectionTest(unittest.TestCase):
             with cond:
                 self.assertTrue(cond.wait_for(lambda: i in steps, TIMEOUT), 'no step for %d' % i)
 
-        # Warm-up: the chain simulator -> SIFT -> body detector is connected once a command's features arrive.
-        for i in range(100, 110):
+        # Warm-up: the chain simulator -> SIFT -> body detector is connected once a zero move comes back
+        # as a body observation (found=false: nothing moved).
+        for i in range(100, 130):
             send(i, [0.0, 0.0], MotorCommand.RELATIVE)
             with cond:
-                if cond.wait_for(lambda: bool(features), 3.0):
+                if cond.wait_for(lambda: i in bodies, 2.0):
                     break
-        self.assertTrue(features, 'no features from the feature extractor')
+        self.assertTrue(bodies, 'the body detector never answered')
+        self.assertFalse(bodies[max(bodies)].found, 'a zero move was taken for a body')
         send(1, [math.radians(20), math.radians(90)], MotorCommand.ABSOLUTE)
         send(2, [math.radians(3), math.radians(-3)], MotorCommand.RELATIVE)
         send(3, [math.radians(40), math.radians(130)], MotorCommand.ABSOLUTE)  # repositioning, not a probe

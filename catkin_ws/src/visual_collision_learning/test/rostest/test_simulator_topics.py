@@ -131,6 +131,7 @@ class SimulatorTopicsTest(unittest.TestCase):
         j2 = (0.3 * math.cos(math.radians(50)), 0.3 * math.sin(math.radians(50)))
         box.pose.position.x = j2[0] + 0.2 * math.cos(math.radians(155))
         box.pose.position.y = j2[1] + 0.2 * math.sin(math.radians(155))
+        box.pose.position.z = 0.04  # standing on the table (z = -0.06)
         res = self.set_obstacles([box])
         self.assertTrue(res.success, res.message)
         blocked = self.command([0.0, math.radians(30)])
@@ -153,6 +154,7 @@ class SimulatorTopicsTest(unittest.TestCase):
         box.pose.orientation.w = 1.0
         box.pose.position.x = 0.15 * math.cos(step.q_after[0])
         box.pose.position.y = 0.15 * math.sin(step.q_after[0])
+        box.pose.position.z = 0.04
         res = self.set_obstacles([box])
         self.assertFalse(res.success)
         self.assertIn('overlaps link1', res.message)
