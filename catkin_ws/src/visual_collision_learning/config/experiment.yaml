@@ -58,4 +58,3 @@ body_detector:
 evaluator:
   near_link_px: 15.0          # "around the link"
   match_tolerance_px: 3.0     # a hand match within 3 px of the true position is a success
-  bare_sift_every: 2

@@ -6,3 +6,4 @@ Keypoint[] keypoints
 uint32 descriptor_size      # 128 for SIFT
 float32[] descriptors       # row-major, keypoints.size() x descriptor_size
 float64 processing_ms      # SIFT and conversion time of this frame
+float64 sift_ms            # of which OpenCV's bare detectAndCompute

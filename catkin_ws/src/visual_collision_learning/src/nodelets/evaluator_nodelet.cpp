@@ -111,7 +111,6 @@ class EvaluatorNodelet : public nodelet::Nodelet {
   void onInit() override;
   void onBody(const BodyObservationConstPtr& msg, bool primary);
   void onMatches(const FeatureMatchesConstPtr& msg);
-  void onImage(const sensor_msgs::ImageConstPtr& msg);
   void onStatus(const ExperimentStatusConstPtr& msg);
   /// Judges what has its ground truth; what has not waits for it (messages arrive in any order).
   void drain();
@@ -123,7 +122,7 @@ class EvaluatorNodelet : public nodelet::Nodelet {
 
   // Subscriptions
   ros::Subscriber labels_sub_, depth_sub_, truth_sub_, info_sub_, features_sub_, body_sub_, compare_sub_,
-      matches_sub_, image_sub_, status_sub_, step_sub_, grid_sub_, online_sub_, prediction_sub_;
+      matches_sub_, status_sub_, step_sub_, grid_sub_, online_sub_, prediction_sub_;
 
   // Publications
   ros::Publisher written_pub_, verdict_pub_;
@@ -133,7 +132,6 @@ class EvaluatorNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   std::string results_dir_, primary_matcher_;
   double near_px_ = 15.0, match_tolerance_px_ = 3.0;
-  int bare_sift_every_ = 4;
   StampBuffer<sensor_msgs::ImageConstPtr> labels_{32}, depth_{32};
   StampBuffer<GroundTruthStateConstPtr> truth_{32};
   StampBuffer<FeatureFrameConstPtr> features_{32};
@@ -145,8 +143,9 @@ class EvaluatorNodelet : public nodelet::Nodelet {
   std::map<std::string, std::set<std::uint32_t>> probes_;  // by phase
   // Jacobian ground truth: the exact Jacobian of the 3-D point under each observed body, at q before.
   struct TrueJacobianSample {
-    Eigen::Vector2d q;
-    Eigen::Matrix2d J;
+    Eigen::Vector2d q;   // before the command [rad]
+    Eigen::Vector2d dq;  // the joint motion [rad]
+    Eigen::Matrix2d J;   // exact Jacobian of the surface point under this command's body [px/rad]
   };
   std::map<std::uint32_t, TrueJacobianSample> true_jacobians_;
   std::map<std::uint32_t, StepResultConstPtr> steps_;
@@ -159,7 +158,6 @@ class EvaluatorNodelet : public nodelet::Nodelet {
   ExperimentStatusConstPtr last_status_;
   std::uint64_t frames_ = 0;
   ros::WallTime start_;
-  cv::Ptr<cv::SIFT> bare_sift_;
   bool written_ = false;
 };
 
@@ -173,21 +171,18 @@ void EvaluatorNodelet::onInit() {
     p.get("near_link_px", near_px_);
     p.get("match_tolerance_px", match_tolerance_px_);
     p.get("primary_matcher", primary_matcher_);
-    p.get("bare_sift_every", bare_sift_every_);
     ParamReader scene_params = p.child("scene");  // ground truth: the evaluator may know the arm
     const sim::SceneConfig scene = readScene(scene_params);
     kinematics_ = std::make_unique<sim::ArmKinematics>(scene.arm);
     rig_ = sim::makeStereoRig(scene.camera);
     if (!(near_px_ > 0 && near_px_ < 200)) throw ParamError(p.fullName("near_link_px") + ": must be in (0, 200) px");
     if (!(match_tolerance_px_ > 0 && match_tolerance_px_ < 50)) throw ParamError(p.fullName("match_tolerance_px") + ": must be in (0, 50) px");
-    if (bare_sift_every_ < 0) throw ParamError(p.fullName("bare_sift_every") + ": must be >= 0 (0 = never)");
     p.rejectUnknown();
   } catch (const std::exception& e) {
     NODELET_FATAL("invalid parameter %s", e.what());
     throw;
   }
   ::mkdir(results_dir_.c_str(), 0755);
-  bare_sift_ = cv::SIFT::create();
   start_ = ros::WallTime::now();
   written_pub_ = nh.advertise<std_msgs::String>("evaluation/written", 1, true);
   verdict_pub_ = nh.advertise<BodyVerdict>("evaluation/body", 50);
@@ -213,6 +208,7 @@ void EvaluatorNodelet::onInit() {
     std::lock_guard<std::mutex> lock(mutex_);
     features_.put(static_cast<std::int64_t>(m->header.stamp.toNSec()), m);
     feature_ms_.push_back(m->processing_ms);
+    bare_sift_ms_.push_back(m->sift_ms);
     ++frames_;
     drain();
   });
@@ -220,7 +216,6 @@ void EvaluatorNodelet::onInit() {
   compare_sub_ = nh.subscribe<BodyObservation>("body_detector/compare", 50,
                                                 [this](const BodyObservationConstPtr& m) { onBody(m, false); });
   matches_sub_ = nh.subscribe("body_detector/matches", 50, &EvaluatorNodelet::onMatches, this);
-  image_sub_ = nh.subscribe("stereo/left/image_raw", 2, &EvaluatorNodelet::onImage, this);
   status_sub_ = nh.subscribe("experiment/status", 20, &EvaluatorNodelet::onStatus, this);
   step_sub_ = nh.subscribe<StepResult>("arm/step", 50, [this](const StepResultConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -256,24 +251,6 @@ void EvaluatorNodelet::onMatches(const FeatureMatchesConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
   pending_matches_.push_back(msg);
   drain();
-}
-
-void EvaluatorNodelet::onImage(const sensor_msgs::ImageConstPtr& msg) {
-  // OpenCV's bare SIFT on the same frames as the pipeline: the yardstick of timing.pipeline_to_sift_ratio.
-  static std::uint64_t count = 0;
-  if (bare_sift_every_ == 0 || count++ % bare_sift_every_ != 0) return;
-  try {
-    cv_bridge::CvImageConstPtr cv = cv_bridge::toCvShare(msg, sensor_msgs::image_encodings::MONO8);
-    std::vector<cv::KeyPoint> keypoints;
-    cv::Mat descriptors;
-    const auto start = std::chrono::steady_clock::now();
-    bare_sift_->detectAndCompute(cv->image, cv::noArray(), keypoints, descriptors);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    std::lock_guard<std::mutex> lock(mutex_);
-    bare_sift_ms_.push_back(ms);
-  } catch (const std::exception& e) {
-    NODELET_ERROR_THROTTLE(1.0, "bare SIFT timing: %s", e.what());
-  }
 }
 
 void EvaluatorNodelet::drain() {
@@ -361,7 +338,8 @@ void EvaluatorNodelet::recordTrueJacobian(const BodyObservation& body, const cv:
   const sim::ArmPoses after = kinematics_->poses(q_after);
   const Eigen::Vector3d world = rig_.left.backProject(body.position.x, body.position.y, z);
   const Eigen::Vector3d in_link = (link == 1 ? after.link1 : after.link2).inverse() * world;
-  true_jacobians_[body.id] = {q_before, experiment::trueImageJacobian(*kinematics_, rig_.left, link, in_link, q_before)};
+  true_jacobians_[body.id] = {q_before, q_after - q_before,
+                              experiment::trueImageJacobian(*kinematics_, rig_.left, link, in_link, q_before)};
 }
 
 experiment::Json EvaluatorNodelet::jacobianBlock() {
@@ -379,21 +357,28 @@ experiment::Json EvaluatorNodelet::jacobianBlock() {
     for (std::uint32_t j = 0; j < n2; ++j) {
       const std::size_t k = i * n2 + j;
       const Eigen::Vector2d node = q_min + Eigen::Vector2d(i * step[0], j * step[1]);
-      Eigen::Matrix2d truth = Eigen::Matrix2d::Zero();
+      // Each test's body may be another part of the arm (the paper's Sec. 4.5): the reference is the
+      // least-squares fit to the exact motions J_true,s dq_s of each test's own body point, i.e. what the
+      // estimator would find from perfect observations of the same points.
+      Eigen::Matrix2d qqt = Eigen::Matrix2d::Zero(), xqt = Eigen::Matrix2d::Zero();
       int n = 0;
       for (std::uint32_t id : learn) {
         auto t = true_jacobians_.find(id);
         if (t == true_jacobians_.end() || (t->second.q - node).cwiseAbs().maxCoeff() > 1e-3) continue;
-        truth += t->second.J;
+        const Eigen::Vector2d& dq = t->second.dq;
+        qqt += dq * dq.transpose();
+        xqt += (t->second.J * dq) * dq.transpose();
         ++n;
       }
+      const bool have_truth = n >= 2 && std::abs(qqt.determinant()) > 1e-12;
+      const Eigen::Matrix2d truth = have_truth ? Eigen::Matrix2d(xqt * qqt.inverse()) : Eigen::Matrix2d::Zero();
       double e = std::nan("");
       if (grid_->valid[k]) {
         ++valid;
-        if (n > 0) {
+        if (have_truth) {
           Eigen::Matrix2d est;
           est << grid_->J[4 * k], grid_->J[4 * k + 1], grid_->J[4 * k + 2], grid_->J[4 * k + 3];
-          e = experiment::relativeError(est, truth / n);
+          e = experiment::relativeError(est, truth);
           errors.push_back(e);
         }
       }

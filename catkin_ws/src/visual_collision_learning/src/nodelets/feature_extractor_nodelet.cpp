@@ -93,7 +93,7 @@ void FeatureExtractorNodelet::onImage(const sensor_msgs::ImageConstPtr& image) {
       input = rgb;
     }
     std::lock_guard<std::mutex> lock(mutex_);
-    toMessage(sift_->extract(input), *frame);
+    toMessage(sift_->extract(input, &frame->sift_ms), *frame);
   } catch (const std::exception& e) {
     NODELET_ERROR_THROTTLE(1.0, "SIFT failed on a %ux%u %s image: %s", image->width, image->height,
                            image->encoding.c_str(), e.what());

@@ -4,6 +4,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <chrono>
+
 #include <sstream>
 #include <stdexcept>
 
@@ -33,7 +35,7 @@ SiftExtractor::SiftExtractor(const SiftParams& params) : params_(params) {
                            params_.edge_threshold, params_.sigma);
 }
 
-FeatureSet SiftExtractor::extract(const cv::Mat& image) {
+FeatureSet SiftExtractor::extract(const cv::Mat& image, double* detect_compute_ms) {
   if (image.empty()) throw std::invalid_argument("SiftExtractor::extract: the input image is empty (0 x 0 pixels)");
   if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3 && image.channels() != 4)) {
     std::ostringstream s;
@@ -64,7 +66,11 @@ FeatureSet SiftExtractor::extract(const cv::Mat& image) {
 
   std::vector<cv::KeyPoint> cv_keypoints;
   FeatureSet out;
+  const auto start = std::chrono::steady_clock::now();
   sift_->detectAndCompute(gray, cv::noArray(), cv_keypoints, out.descriptors);
+  if (detect_compute_ms) {
+    *detect_compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  }
   out.keypoints = fromCvKeypoints(cv_keypoints);
   for (Keypoint& k : out.keypoints) {
     k.x += static_cast<float>(roi.x);

@@ -37,7 +37,9 @@ class SiftExtractor {
   ///         (0 x 128 when nothing is found).
   /// @throws std::invalid_argument when the image is empty, of an unsupported type, or when the ROI does
   ///         not lie inside it; the message says which.
-  FeatureSet extract(const cv::Mat& image);
+  /// `detect_compute_ms`, if given, receives the time of OpenCV's bare detectAndCompute alone [ms]: the
+  /// yardstick that tells what the rest of the pipeline adds to SIFT itself.
+  FeatureSet extract(const cv::Mat& image, double* detect_compute_ms = nullptr);
 
   const SiftParams& params() const { return params_; }
 
