@@ -15,6 +15,8 @@
 #include "visual_collision_learning/jacobian/online_jacobian_grid.h"
 
 #include <nodelet/nodelet.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <visualization_msgs/MarkerArray.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 
@@ -38,13 +40,14 @@ class JacobianEstimatorNodelet : public nodelet::Nodelet {
   void onBody(const BodyObservationConstPtr& msg);
   void learn(const StepResult& step, const BodyObservation& body);
   void publish();
+  void publishMarkers();
   void save();
 
   // Subscriptions
-  ros::Subscriber step_sub_, body_sub_;
+  ros::Subscriber step_sub_, body_sub_, info_sub_;
 
   // Publications
-  ros::Publisher grid_pub_, online_pub_, prediction_pub_;
+  ros::Publisher grid_pub_, online_pub_, prediction_pub_, markers_pub_;
   ros::WallTimer save_timer_;
 
   // Processing state
@@ -61,6 +64,8 @@ class JacobianEstimatorNodelet : public nodelet::Nodelet {
   bool dirty_ = false;
   std::map<std::uint32_t, StepResultConstPtr> steps_;
   std::map<std::uint32_t, BodyObservationConstPtr> bodies_;
+  std::vector<Eigen::Vector2d> node_pixel_;  // where the body was first seen at each node [px], NaN if never
+  sensor_msgs::CameraInfoConstPtr info_;
 };
 
 void JacobianEstimatorNodelet::onInit() {
@@ -103,6 +108,7 @@ void JacobianEstimatorNodelet::onInit() {
     throw;
   }
   grid_ = jacobian::JacobianGrid(spec);
+  node_pixel_.assign(spec.cellCount(), Eigen::Vector2d::Constant(std::nan("")));
   dq_.assign(spec.cellCount(), {});
   dx_.assign(spec.cellCount(), {});
   if (!load_path.empty()) {
@@ -110,6 +116,7 @@ void JacobianEstimatorNodelet::onInit() {
       grid_ = jacobian::loadJacobianGrid(load_path);
       dq_.assign(grid_.spec().cellCount(), {});
       dx_.assign(grid_.spec().cellCount(), {});
+      node_pixel_.assign(grid_.spec().cellCount(), Eigen::Vector2d::Constant(std::nan("")));
       NODELET_INFO("loaded %s: %d of %d cells valid", load_path.c_str(), grid_.validCellCount(), grid_.spec().cellCount());
     } catch (const std::exception& e) {
       // Keep the file as it is (it may be repaired by hand) and learn from scratch.
@@ -122,6 +129,12 @@ void JacobianEstimatorNodelet::onInit() {
   grid_pub_ = nh.advertise<JacobianGrid>("jacobian_grid", 1, true);
   online_pub_ = pnh.advertise<JacobianGrid>("online_grid", 1, true);
   prediction_pub_ = pnh.advertise<JacobianPrediction>("predictions", 50);
+  markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+  // Intrinsics only to draw the arrows in rviz: camera calibration, not ground truth.
+  info_sub_ = nh.subscribe<sensor_msgs::CameraInfo>("stereo/left/camera_info", 1, [this](const sensor_msgs::CameraInfoConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    info_ = m;
+  });
   step_sub_ = nh.subscribe("arm/step", 50, &JacobianEstimatorNodelet::onStep, this);
   body_sub_ = nh.subscribe("body", 50, &JacobianEstimatorNodelet::onBody, this);
   // Saving after every sample would rewrite the file a thousand times per sweep: once a second is plenty.
@@ -185,6 +198,7 @@ void JacobianEstimatorNodelet::learn(const StepResult& step, const BodyObservati
   prediction->assigned = (q - spec.nodePosture(node[0], node[1])).cwiseAbs().maxCoeff() <= assign_tolerance_;
   if (prediction->assigned) {
     const int k = spec.index(node[0], node[1]);
+    if (!node_pixel_[k].allFinite()) node_pixel_[k] = Eigen::Vector2d(body.position.x, body.position.y);
     dq_[k].push_back(dq);
     dx_[k].push_back(dx);
     if (static_cast<int>(dq_[k].size()) >= min_samples_) {
@@ -196,6 +210,7 @@ void JacobianEstimatorNodelet::learn(const StepResult& step, const BodyObservati
       }
       dirty_ = true;
       publish();
+      publishMarkers();
     }
   } else if (online_) {
     online_->update(q, dq, dx);  // after the prediction above, so that it was made without this sample
@@ -214,6 +229,50 @@ void JacobianEstimatorNodelet::publish() {
   msg->header.stamp = ros::Time::now();
   msg->source = "batch";
   grid_pub_.publish(JacobianGridConstPtr(msg));
+}
+
+void JacobianEstimatorNodelet::publishMarkers() {
+  if (!info_) return;
+  // The image plane drawn at 1 m in front of the left camera: pixel (u, v) sits at ((u - cx) / fx,
+  // (v - cy) / fy, 1). Arrows show where each cell predicts the body goes for +5 deg on q1 (red) and
+  // +10 deg on q2 (green), from where the body was seen at that node.
+  const double fx = info_->K[0], fy = info_->K[4], cx = info_->K[2], cy = info_->K[5];
+  visualization_msgs::MarkerArrayPtr array = boost::make_shared<visualization_msgs::MarkerArray>();
+  const jacobian::JacobianGridSpec& spec = grid_.spec();
+  for (int k = 0; k < spec.cellCount(); ++k) {
+    const jacobian::JacobianCell& c = grid_.cells()[k];
+    if (!c.valid || !node_pixel_[k].allFinite()) continue;
+    for (int axis = 0; axis < 2; ++axis) {
+      Eigen::Vector2d dq = Eigen::Vector2d::Zero();
+      dq[axis] = axis == 0 ? 0.0873 : 0.1745;
+      const Eigen::Vector2d from = node_pixel_[k], to = from + c.J * dq;
+      visualization_msgs::Marker m;
+      m.header.frame_id = info_->header.frame_id;
+      m.header.stamp = ros::Time::now();
+      m.ns = axis == 0 ? "jacobian_q1" : "jacobian_q2";
+      m.id = k;
+      m.type = visualization_msgs::Marker::ARROW;
+      m.action = visualization_msgs::Marker::ADD;
+      m.pose.orientation.w = 1.0;
+      geometry_msgs::Point a, b;
+      a.x = (from.x() - cx) / fx;
+      a.y = (from.y() - cy) / fy;
+      a.z = 1.0;
+      b.x = (to.x() - cx) / fx;
+      b.y = (to.y() - cy) / fy;
+      b.z = 1.0;
+      m.points = {a, b};
+      m.scale.x = 0.003;
+      m.scale.y = 0.006;
+      m.scale.z = 0.006;
+      m.color.r = axis == 0 ? 1.0f : 0.1f;
+      m.color.g = axis == 0 ? 0.2f : 0.9f;
+      m.color.b = 0.1f;
+      m.color.a = 1.0f;
+      array->markers.push_back(m);
+    }
+  }
+  markers_pub_.publish(visualization_msgs::MarkerArrayConstPtr(array));
 }
 
 void JacobianEstimatorNodelet::save() {
