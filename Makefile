@@ -45,7 +45,9 @@ sim-demo: build
 
 test: build
 	@rm -rf $(WS)/build/test_results
-	@$(DEVEL) cd $(WS) && catkin_make $(CMAKE_ARGS) -j$(JOBS) tests > $(WS)/build/tests_build.log 2>&1 || \
+	@# --force-cmake with the devel space sourced: on a fresh clone the first configure cached an empty
+	@# PYTHONPATH for the test runner, and the Python tests could not import the package's messages.
+	@$(DEVEL) cd $(WS) && catkin_make --force-cmake $(CMAKE_ARGS) -j$(JOBS) tests > $(WS)/build/tests_build.log 2>&1 || \
 	  { tail -50 $(WS)/build/tests_build.log; echo "0 passed, 1 failed"; exit 1; }
 	@$(DEVEL) cd $(WS) && catkin_make $(CMAKE_ARGS) -j1 run_tests 2>&1 | tee $(WS)/build/run_tests.log | \
 	  grep -E '^\[ *(RUN|OK|FAILED|PASSED) |^\[ROSTEST\]|^(SUMMARY|RESULT|FAILURE|ERROR)|^ \* ' || true
