@@ -53,6 +53,7 @@ body_detector:
     position_bandwidth_px: 50.0
   min_cluster_size: 5
   min_motion_px: 1.0
+  motion_gate_px: 0.5         # only matches that moved this much are clustered (0: all, as the paper)
   max_joint_step: 0.2         # larger commands reposition the arm and are not body probes (tests reach 10 deg)
 
 evaluator:

@@ -118,6 +118,7 @@ void BodyDetectorNodelet::onInit() {
     ms.rejectUnknown();
     p.get("min_cluster_size", config.min_cluster_size);
     p.get("min_motion_px", config.min_motion_px);
+    p.get("motion_gate_px", config.motion_gate_px);
     config.validate();
     std::vector<ParamReader> others = p.list("compare_matchers");
     for (ParamReader& other : others) {

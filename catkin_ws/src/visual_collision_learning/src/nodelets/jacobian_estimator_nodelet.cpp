@@ -62,6 +62,7 @@ class JacobianEstimatorNodelet : public nodelet::Nodelet {
   int min_samples_ = 4;
   std::string model_path_;
   bool dirty_ = false;
+  int last_reported_valid_ = -1;
   std::map<std::uint32_t, StepResultConstPtr> steps_;
   std::map<std::uint32_t, BodyObservationConstPtr> bodies_;
   std::vector<Eigen::Vector2d> node_pixel_;  // where the body was first seen at each node [px], NaN if never
@@ -204,7 +205,14 @@ void JacobianEstimatorNodelet::learn(const StepResult& step, const BodyObservati
     if (static_cast<int>(dq_[k].size()) >= min_samples_) {
       const jacobian::CellJacobianResult r = jacobian::estimateCellJacobian(dq_[k], dx_[k], cell_params_);
       grid_.setCell(node[0], node[1], jacobian::JacobianCell::fromEstimate(r));
-      if (!r.valid) NODELET_WARN("cell (%d, %d) invalid: %s", node[0], node[1], r.reason.c_str());
+      // Often transient: a neighbour's return move (one grid step) is a sample of this node too, so a node
+      // may hold three samples along one joint before its own tests arrive.
+      if (!r.valid) NODELET_DEBUG("cell (%d, %d) invalid for now: %s", node[0], node[1], r.reason.c_str());
+      const int valid = grid_.validCellCount();
+      if (valid != last_reported_valid_ && (valid % spec.n2 == 0 || valid == spec.cellCount())) {
+        NODELET_INFO("[jacobian_estimator] %d of %d cells valid", valid, spec.cellCount());
+        last_reported_valid_ = valid;
+      }
       if (online_enabled_ && grid_.validCellCount() == spec.cellCount()) {
         online_ = std::make_unique<jacobian::OnlineJacobianGrid>(grid_, online_params_);  // restarts from the batch
       }

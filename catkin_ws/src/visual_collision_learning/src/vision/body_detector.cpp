@@ -22,6 +22,9 @@ void BodyDetectorConfig::validate() const {
   if (!(min_motion_px >= 0.0 && min_motion_px <= 1000.0)) {
     throw ConfigError("min_motion_px", mustBe("in [0, 1000]", min_motion_px));
   }
+  if (!(motion_gate_px >= 0.0 && motion_gate_px <= min_motion_px)) {
+    throw ConfigError("motion_gate_px", mustBe("in [0, min_motion_px]", motion_gate_px));
+  }
 }
 
 BodyDetector::BodyDetector(const BodyDetectorConfig& config)
@@ -55,7 +58,21 @@ BodyResult BodyDetector::detect(const FeatureSet& before, const FeatureSet& afte
       return result;
     }
 
-    const std::vector<MotionPoint> points = motionPoints(before, after, result.matches);
+    const std::vector<MotionPoint> all_points = motionPoints(before, after, result.matches);
+    // Cluster the moving matches only (see motion_gate_px); match_of maps a clustered point to its match.
+    std::vector<MotionPoint> points;
+    std::vector<std::size_t> match_of;
+    for (std::size_t k = 0; k < all_points.size(); ++k) {
+      const cv::Point2d v = all_points[k].displacement;
+      if (config_.motion_gate_px <= 0.0 || std::hypot(v.x, v.y) >= config_.motion_gate_px) {
+        points.push_back(all_points[k]);
+        match_of.push_back(k);
+      }
+    }
+    if (points.empty()) {
+      result.reason = "nothing moved: no match moved " + std::to_string(config_.motion_gate_px) + " px or more";
+      return result;
+    }
     const MeanShiftResult clusters = mean_shift_.cluster(points);
     result.cluster_count = static_cast<int>(clusters.modes.size());
     const BodySelection selection =
@@ -66,16 +83,17 @@ BodyResult BodyDetector::detect(const FeatureSet& before, const FeatureSet& afte
       return result;
     }
 
-    std::vector<std::size_t> members;
+    std::vector<std::size_t> members;  // indices into points
     for (std::size_t k = 0; k < points.size(); ++k) {
       if (clusters.labels[k] == selection.cluster) members.push_back(k);
     }
-    std::sort(members.begin(), members.end(),
-              [&](std::size_t a, std::size_t b) { return result.matches[a].after < result.matches[b].after; });
+    std::sort(members.begin(), members.end(), [&](std::size_t a, std::size_t b) {
+      return result.matches[match_of[a]].after < result.matches[match_of[b]].after;
+    });
     cv::Point2d position_sum(0.0, 0.0), displacement_sum(0.0, 0.0);
     for (std::size_t k : members) {
-      result.member_indices.push_back(result.matches[k].after);
-      result.member_before_indices.push_back(result.matches[k].before);
+      result.member_indices.push_back(result.matches[match_of[k]].after);
+      result.member_before_indices.push_back(result.matches[match_of[k]].before);
       position_sum += points[k].position;
       displacement_sum += points[k].displacement;
     }

@@ -158,9 +158,32 @@ TEST(BodyDetector, FindsTheMovingGroupAmongStaticFeatures) {
   EXPECT_EQ(r.unmatched_after_indices, pair.appeared_after);
   EXPECT_EQ(r.unmatched_before_indices.size(), 5u);
   EXPECT_EQ(r.matches.size(), static_cast<std::size_t>(r.matched_count));
-  EXPECT_GE(r.cluster_count, 2);
+  EXPECT_EQ(r.cluster_count, 1);  // the motion gate keeps the static features out of the clustering
   ASSERT_EQ(r.member_before_indices.size(), r.member_indices.size());
   for (int b : r.member_before_indices) EXPECT_LT(b, 40) << "the body features come first in the before frame";
+}
+
+TEST(BodyDetector, WithoutTheMotionGateThePaperClustersEverythingAndFindsTheSameBody) {
+  const SyntheticPair pair = syntheticPair(1);
+  vision::BodyDetectorConfig paper;
+  paper.motion_gate_px = 0.0;
+  const vision::BodyResult all = vision::BodyDetector(paper).detect(pair.before, pair.after);
+  const vision::BodyResult gated = vision::BodyDetector().detect(pair.before, pair.after);
+  ASSERT_TRUE(all.found) << all.reason;
+  EXPECT_GE(all.cluster_count, 2);  // the static background forms clusters of its own
+  EXPECT_EQ(all.member_indices, gated.member_indices);
+  EXPECT_EQ(all.position, gated.position);
+}
+
+TEST(BodyDetector, MotionGateAboveMinMotionIsRefused) {
+  vision::BodyDetectorConfig c;
+  c.motion_gate_px = 2.0;
+  try {
+    c.validate();
+    FAIL() << "no exception";
+  } catch (const vision::ConfigError& e) {
+    EXPECT_EQ(e.parameter(), "motion_gate_px");
+  }
 }
 
 TEST(BodyDetector, NothingMovedIsNotFound) {

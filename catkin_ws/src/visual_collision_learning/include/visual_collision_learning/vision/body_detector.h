@@ -14,6 +14,10 @@ struct BodyDetectorConfig {
   MeanShiftParams mean_shift;  ///< default: flat kernel, h_v = 1.5 px, h_p = 50 px
   int min_cluster_size = 5;    ///< clusters smaller than this are never the body; in [1, 100000]
   double min_motion_px = 1.0;  ///< the body's mean |v| must exceed this [pixels]; in [0, 1000]
+  /// Only matches that moved at least this much enter mean shift [pixels]; in [0, min_motion_px].
+  /// The static background (most keypoints) can never be the body (Eq. 2 wants the largest motion), and
+  /// leaving it out makes the clustering ~10x cheaper. 0 clusters every match, as the paper does.
+  double motion_gate_px = 0.5;
 
   /// Throws ConfigError naming the first field out of range, e.g. "mean_shift.position_bandwidth_px".
   void validate() const;
