@@ -14,6 +14,8 @@ import rospy  # noqa: E402
 from sensor_msgs.msg import Image  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 
+from visual_collision_learning.msg import BodyObservation  # noqa: E402
+
 # The paper's results (Sec. 4.2 and Table 2).
 PAPER = {
     'body_extraction': {'poses': 116, 'around_link_rate': 1.0, 'on_link_rate': 0.905},
@@ -162,14 +164,21 @@ def main():
     written = threading.Event()
     saved = []
 
+    found_stamps = set()  # only frames whose body was found are worth a figure (not the warm-up moves)
+
+    def on_body(msg):
+        if msg.found:
+            found_stamps.add(msg.header.stamp.to_nsec())
+
     def on_debug(msg):
-        if len(saved) >= DEBUG_FIGURES or msg.encoding != 'rgb8':
+        if len(saved) >= DEBUG_FIGURES or msg.encoding != 'rgb8' or msg.header.stamp.to_nsec() not in found_stamps:
             return
         img = np.frombuffer(msg.data, np.uint8).reshape(msg.height, msg.width, 3)
         path = os.path.join(figures, 'body_detection_%d.png' % len(saved))
         plt.imsave(path, img)
         saved.append(os.path.basename(path))
 
+    rospy.Subscriber('body', BodyObservation, on_body, queue_size=20)
     rospy.Subscriber('body_detector/debug_image', Image, on_debug, queue_size=2, buff_size=2 ** 24)
     rospy.Subscriber('evaluation/written', String, lambda m: written.set(), queue_size=1)
     if not written.wait(timeout):
