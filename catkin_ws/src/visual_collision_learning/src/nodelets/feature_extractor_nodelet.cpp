@@ -65,7 +65,8 @@ void FeatureExtractorNodelet::onInit() {
   }
   features_pub_ = nh.advertise<FeatureFrame>("features", 10);
   it_ = std::make_unique<image_transport::ImageTransport>(nh);
-  image_sub_ = it_->subscribe("stereo/left/image_raw", 2, &FeatureExtractorNodelet::onImage, this,
+  // A queue of several frames: commands come in bursts, and a dropped frame breaks a before/after pair.
+  image_sub_ = it_->subscribe("stereo/left/image_raw", 10, &FeatureExtractorNodelet::onImage, this,
                               image_transport::TransportHints(transport, ros::TransportHints(), pnh));
   NODELET_INFO("feature extractor ready: SIFT (contrast %.3f, %d layers) on %s", params.contrast_threshold,
                params.n_octave_layers, image_sub_.getTopic().c_str());

@@ -52,10 +52,17 @@ class BodyDetectionTest(unittest.TestCase):
                     break
         self.assertTrue(bodies, 'the body detector never answered')
         self.assertFalse(bodies[max(bodies)].found, 'a zero move was taken for a body')
+        def wait_body(i):
+            with cond:
+                return cond.wait_for(lambda: i in bodies, TIMEOUT)
+
+        # In lockstep, as the experiment driver runs: each probe's body before the next command.
         send(1, [math.radians(20), math.radians(90)], MotorCommand.ABSOLUTE)
         send(2, [math.radians(3), math.radians(-3)], MotorCommand.RELATIVE)
+        self.assertTrue(wait_body(2), 'no body for command 2')
         send(3, [math.radians(40), math.radians(130)], MotorCommand.ABSOLUTE)  # repositioning, not a probe
         send(4, [math.radians(-2), math.radians(4)], MotorCommand.RELATIVE)
+        self.assertTrue(wait_body(4), 'no body for command 4')
         with cond:
             ok = cond.wait_for(lambda: all(i in verdicts for i in (2, 4)), TIMEOUT)
         self.assertTrue(ok, 'verdicts: %s, bodies: %s' % (sorted(verdicts), sorted(bodies)))
