@@ -1,5 +1,7 @@
 #pragma once
 
+#include "visual_collision_learning/common/config_error.h"
+
 #include <Eigen/Geometry>
 
 #include <array>
@@ -11,16 +13,7 @@
 namespace visual_collision_learning {
 namespace sim {
 
-/// A scene or command parameter is out of its allowed range. what() names the parameter.
-class ConfigError : public std::invalid_argument {
- public:
-  ConfigError(const std::string& parameter, const std::string& problem)
-      : std::invalid_argument(parameter + ": " + problem), parameter_(parameter) {}
-  const std::string& parameter() const { return parameter_; }
-
- private:
-  std::string parameter_;
-};
+using ::visual_collision_learning::ConfigError;  // what() names the parameter
 
 /// A box in the world frame (REP 103: metres, x forward, y left, z up).
 struct Box {

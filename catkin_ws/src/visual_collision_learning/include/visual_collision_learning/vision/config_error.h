@@ -1,31 +1,12 @@
 #pragma once
 
-#include <sstream>
-#include <stdexcept>
-#include <string>
+#include "visual_collision_learning/common/config_error.h"
 
 namespace visual_collision_learning {
 namespace vision {
 
-/// A vision parameter is out of its allowed range. what() reads "<parameter>: <problem>", e.g.
-/// "matching.ratio: must be in (0, 1], got 1.5"; parameter() gives the name alone.
-class ConfigError : public std::invalid_argument {
- public:
-  ConfigError(const std::string& parameter, const std::string& problem)
-      : std::invalid_argument(parameter + ": " + problem), parameter_(parameter) {}
-  const std::string& parameter() const { return parameter_; }
-
- private:
-  std::string parameter_;
-};
-
-/// "must be <range>, got <value>": the problem text of a ConfigError.
-template <typename T>
-std::string mustBe(const std::string& range, T value) {
-  std::ostringstream s;
-  s << "must be " << range << ", got " << value;
-  return s.str();
-}
+using ::visual_collision_learning::ConfigError;
+using ::visual_collision_learning::mustBe;
 
 }  // namespace vision
 }  // namespace visual_collision_learning
