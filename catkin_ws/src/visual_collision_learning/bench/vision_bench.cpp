@@ -6,6 +6,7 @@
 #include "visual_collision_learning/vision/mean_shift.h"
 #include "visual_collision_learning/vision/motion_point.h"
 #include "visual_collision_learning/vision/sift_extractor.h"
+#include "../test/support/synthetic_texture.h"
 
 #include <benchmark/benchmark.h>
 #include <opencv2/features2d.hpp>
@@ -17,24 +18,7 @@ namespace vision = visual_collision_learning::vision;
 
 namespace {
 
-cv::Mat texture(cv::Size size, std::uint64_t seed) {
-  cv::RNG rng(seed);
-  cv::Mat coarse(std::max(2, size.height / 10), std::max(2, size.width / 10), CV_8UC3);
-  rng.fill(coarse, cv::RNG::UNIFORM, 0, 256);
-  cv::Mat image;
-  cv::resize(coarse, image, size, 0, 0, cv::INTER_CUBIC);
-  const int marks = size.area() / 400;
-  for (int k = 0; k < marks; ++k) {
-    const cv::Point c(rng.uniform(0, size.width), rng.uniform(0, size.height));
-    const cv::Scalar color(rng.uniform(0, 256), rng.uniform(0, 256), rng.uniform(0, 256));
-    if (k % 2 == 0) {
-      cv::circle(image, c, rng.uniform(2, 8), color, -1, cv::LINE_AA);
-    } else {
-      cv::rectangle(image, c, c + cv::Point(rng.uniform(3, 12), rng.uniform(3, 12)), color, -1);
-    }
-  }
-  return image;
-}
+using visual_collision_learning::test_support::syntheticTexture;
 
 /// The frame pair and its features, computed once.
 struct Fixture {
@@ -42,8 +26,8 @@ struct Fixture {
   vision::FeatureSet before, after;
 
   Fixture() {
-    const cv::Mat background = texture(cv::Size(640, 480), 2024);
-    const cv::Mat patch = texture(cv::Size(200, 140), 77);
+    const cv::Mat background = syntheticTexture(cv::Size(640, 480), 2024);
+    const cv::Mat patch = syntheticTexture(cv::Size(200, 140), 77);
     before_image = background.clone();
     after_image = background.clone();
     patch.copyTo(before_image(cv::Rect(200, 150, 200, 140)));

@@ -2,6 +2,7 @@
 
 #include "visual_collision_learning/vision/config_error.h"
 #include "visual_collision_learning/vision/sift_extractor.h"
+#include "../support/synthetic_texture.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -96,25 +97,7 @@ SyntheticPair syntheticPair(std::uint64_t seed, cv::Point2f motion = cv::Point2f
   return pair;
 }
 
-/// Random smooth colour texture with blobs and bars.
-cv::Mat texture(cv::Size size, std::uint64_t seed) {
-  cv::RNG rng(seed);
-  cv::Mat coarse(std::max(2, size.height / 10), std::max(2, size.width / 10), CV_8UC3);
-  rng.fill(coarse, cv::RNG::UNIFORM, 0, 256);
-  cv::Mat image;
-  cv::resize(coarse, image, size, 0, 0, cv::INTER_CUBIC);
-  const int marks = size.area() / 400;
-  for (int k = 0; k < marks; ++k) {
-    const cv::Point c(rng.uniform(0, size.width), rng.uniform(0, size.height));
-    const cv::Scalar color(rng.uniform(0, 256), rng.uniform(0, 256), rng.uniform(0, 256));
-    if (k % 2 == 0) {
-      cv::circle(image, c, rng.uniform(2, 8), color, -1, cv::LINE_AA);
-    } else {
-      cv::rectangle(image, c, c + cv::Point(rng.uniform(3, 12), rng.uniform(3, 12)), color, -1);
-    }
-  }
-  return image;
-}
+using visual_collision_learning::test_support::syntheticTexture;
 
 }  // namespace
 
@@ -249,8 +232,8 @@ TEST(BodyDetector, RenderedTexturedRectangleShiftedBetweenFramesIsTheBody) {
   // Background: a random texture. Body: a differently textured 160 x 120 px rectangle at (200, 150)
   // before and (206, 154) after, i.e. moved by (6, 4) px.
   const cv::Size frame(640, 480);
-  const cv::Mat background = texture(frame, 2024);
-  const cv::Mat patch = texture(cv::Size(160, 120), 77);
+  const cv::Mat background = syntheticTexture(frame, 2024);
+  const cv::Mat patch = syntheticTexture(cv::Size(160, 120), 77);
   const cv::Rect before_rect(200, 150, 160, 120), after_rect(206, 154, 160, 120);
   cv::Mat before_image = background.clone(), after_image = background.clone();
   patch.copyTo(before_image(before_rect));
