@@ -39,7 +39,7 @@ generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core
+  LIBRARIES ${PROJECT_NAME}_common ${PROJECT_NAME}_sim ${PROJECT_NAME}_vision ${PROJECT_NAME}_jacobian
   CATKIN_DEPENDS
     cv_bridge geometry_msgs image_transport message_runtime nodelet pluginlib roscpp sensor_msgs std_msgs tf2
     tf2_msgs tf2_ros visualization_msgs
@@ -50,39 +50,36 @@ include_directories(include ${catkin_INCLUDE_DIRS})
 include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${BULLET_INCLUDE_DIRS} ${OSMESA_INCLUDE_DIRS}
   ${VISP_INCLUDE_DIRS})
 
-# --- ROS-free core: one folder per module ------------------------------------------------------
-add_library(${PROJECT_NAME}_core
-  src/experiment/body_acquisition_plan.cpp
-  src/experiment/body_evaluation.cpp
-  src/experiment/jacobian_evaluation.cpp
-  src/experiment/json.cpp
-  src/jacobian/broyden_update.cpp
-  src/jacobian/cell_jacobian.cpp
-  src/jacobian/damped_inverse.cpp
-  src/jacobian/jacobian_cell.cpp
-  src/jacobian/jacobian_grid.cpp
-  src/jacobian/jacobian_grid_io.cpp
-  src/jacobian/jacobian_grid_spec.cpp
-  src/jacobian/online_jacobian_grid.cpp
-  src/jacobian/test_displacements.cpp
-  src/sim/arm_kinematics.cpp
-  src/sim/collision_world.cpp
-  src/sim/offscreen_renderer.cpp
-  src/sim/pinhole_camera.cpp
-  src/sim/scene_config.cpp
-  src/sim/simulator.cpp
-  src/sim/texture_generator.cpp
-  src/vision/body_detector.cpp
-  src/vision/body_selection.cpp
-  src/vision/debug_drawer.cpp
-  src/vision/feature_matcher.cpp
-  src/vision/feature_set.cpp
-  src/vision/mean_shift.cpp
-  src/vision/motion_point.cpp
-  src/vision/noise_feature_store.cpp
-  src/vision/sift_extractor.cpp
-)
-target_link_libraries(${PROJECT_NAME}_core ${OpenCV_LIBS} ${BULLET_LIBRARIES} ${OSMESA_LIBRARIES} ${VISP_LIBRARIES})
+# --- ROS-free core: one library per module folder, each linking only what it needs ---------------
+# The learners (vision, jacobian, collision, planning) never link the simulator; the evaluation module
+# is the only one that reads ground truth. Adding a file to a module folder needs no edit here.
+set(VCL_MODULES common sim vision jacobian collision planning experiment evaluation)
+set(VCL_common_LINKS ${OpenCV_LIBS})
+set(VCL_sim_LINKS common ${OpenCV_LIBS} ${BULLET_LIBRARIES} ${OSMESA_LIBRARIES})
+set(VCL_vision_LINKS common ${OpenCV_LIBS})
+set(VCL_jacobian_LINKS common ${VISP_LIBRARIES})
+set(VCL_collision_LINKS vision jacobian)
+set(VCL_planning_LINKS jacobian)
+set(VCL_experiment_LINKS jacobian vision)
+set(VCL_evaluation_LINKS sim jacobian vision)
+set(VCL_CORE_LIBRARIES)
+foreach(module ${VCL_MODULES})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS src/${module}/*.cpp)
+  if(NOT sources)
+    continue()
+  endif()
+  add_library(${PROJECT_NAME}_${module} ${sources})
+  set(links)
+  foreach(dep ${VCL_${module}_LINKS})
+    if(TARGET ${PROJECT_NAME}_${dep})
+      list(APPEND links ${PROJECT_NAME}_${dep})
+    elseif(NOT dep MATCHES "^(common|sim|vision|jacobian|collision|planning|experiment|evaluation)$")
+      list(APPEND links ${dep})
+    endif()
+  endforeach()
+  target_link_libraries(${PROJECT_NAME}_${module} ${links})
+  list(APPEND VCL_CORE_LIBRARIES ${PROJECT_NAME}_${module})
+endforeach()
 
 # --- Thin ROS wrappers -------------------------------------------------------------------------
 add_library(${PROJECT_NAME}_nodelets
@@ -94,13 +91,15 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/jacobian_conversions.cpp
   src/nodelets/jacobian_estimator_nodelet.cpp
   src/nodelets/param_reader.cpp
+  src/nodelets/ros_experiment_ports.cpp
   src/nodelets/scene_params.cpp
+  src/nodelets/sim_conversions.cpp
   src/nodelets/simulator_nodelet.cpp
 )
 add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
-target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_nodelets ${VCL_CORE_LIBRARIES} ${catkin_LIBRARIES})
 
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
+install(TARGETS ${VCL_CORE_LIBRARIES} ${PROJECT_NAME}_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -118,45 +117,21 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
 
-  catkin_add_gtest(${PROJECT_NAME}_sim_test
-    test/sim/arm_kinematics_test.cpp
-    test/sim/offscreen_renderer_test.cpp
-    test/sim/scene_config_test.cpp
-    test/sim/simulator_test.cpp)
-  target_link_libraries(${PROJECT_NAME}_sim_test ${PROJECT_NAME}_core gtest_main)
-
-  catkin_add_gtest(${PROJECT_NAME}_experiment_test
-    test/experiment/body_acquisition_plan_test.cpp
-    test/experiment/body_evaluation_test.cpp
-    test/experiment/jacobian_evaluation_test.cpp
-    test/experiment/json_test.cpp)
-  target_link_libraries(${PROJECT_NAME}_experiment_test ${PROJECT_NAME}_core gtest_main)
-
-  catkin_add_gtest(${PROJECT_NAME}_jacobian_test
-    test/jacobian/broyden_update_test.cpp
-    test/jacobian/cell_jacobian_test.cpp
-    test/jacobian/damped_inverse_test.cpp
-    test/jacobian/jacobian_grid_io_test.cpp
-    test/jacobian/jacobian_grid_spec_test.cpp
-    test/jacobian/jacobian_grid_test.cpp
-    test/jacobian/online_jacobian_grid_test.cpp
-    test/jacobian/test_displacements_test.cpp)
-  target_link_libraries(${PROJECT_NAME}_jacobian_test ${PROJECT_NAME}_core gtest_main)
+  # One gtest binary per module's test folder, linking that module alone (and gtest).
+  set(VCL_TEST_SUPPORT_experiment_LINKS ${PROJECT_NAME}_sim)  # the in-process phase test drives sim::Simulator
+  foreach(module ${VCL_MODULES})
+    file(GLOB test_sources CONFIGURE_DEPENDS test/${module}/*_test.cpp)
+    if(test_sources AND TARGET ${PROJECT_NAME}_${module})
+      catkin_add_gtest(${PROJECT_NAME}_${module}_test ${test_sources})
+      target_link_libraries(${PROJECT_NAME}_${module}_test ${PROJECT_NAME}_${module} ${VCL_TEST_SUPPORT_${module}_LINKS}
+        gtest_main)
+    endif()
+  endforeach()
 
   # Message conversions: ROS messages, but no master needed.
-  catkin_add_gtest(${PROJECT_NAME}_conversions_test test/nodelets/feature_conversions_test.cpp)
+  file(GLOB conversion_tests CONFIGURE_DEPENDS test/nodelets/*_test.cpp)
+  catkin_add_gtest(${PROJECT_NAME}_conversions_test ${conversion_tests})
   target_link_libraries(${PROJECT_NAME}_conversions_test ${PROJECT_NAME}_nodelets gtest_main)
-
-  catkin_add_gtest(${PROJECT_NAME}_vision_test
-    test/vision/body_detector_test.cpp
-    test/vision/body_selection_test.cpp
-    test/vision/command_frame_pairer_test.cpp
-    test/vision/debug_drawer_test.cpp
-    test/vision/feature_matcher_test.cpp
-    test/vision/mean_shift_test.cpp
-    test/vision/noise_feature_store_test.cpp
-    test/vision/sift_extractor_test.cpp)
-  target_link_libraries(${PROJECT_NAME}_vision_test ${PROJECT_NAME}_core gtest_main)
 
   # A probe nodelet loaded next to the simulator in the integration tests.
   add_library(${PROJECT_NAME}_test_nodelets test/rostest/zero_copy_probe_nodelet.cpp)
@@ -176,12 +151,12 @@ endif()
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(${PROJECT_NAME}_sim_bench bench/sim_bench.cpp)
-  target_link_libraries(${PROJECT_NAME}_sim_bench ${PROJECT_NAME}_core benchmark::benchmark)
+  target_link_libraries(${PROJECT_NAME}_sim_bench ${PROJECT_NAME}_sim benchmark::benchmark)
   install(TARGETS ${PROJECT_NAME}_sim_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   add_executable(${PROJECT_NAME}_vision_bench bench/vision_bench.cpp)
-  target_link_libraries(${PROJECT_NAME}_vision_bench ${PROJECT_NAME}_core benchmark::benchmark)
+  target_link_libraries(${PROJECT_NAME}_vision_bench ${PROJECT_NAME}_vision benchmark::benchmark)
   install(TARGETS ${PROJECT_NAME}_vision_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   add_executable(${PROJECT_NAME}_jacobian_bench bench/jacobian_bench.cpp)
-  target_link_libraries(${PROJECT_NAME}_jacobian_bench ${PROJECT_NAME}_core benchmark::benchmark)
+  target_link_libraries(${PROJECT_NAME}_jacobian_bench ${PROJECT_NAME}_jacobian benchmark::benchmark)
   install(TARGETS ${PROJECT_NAME}_jacobian_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()

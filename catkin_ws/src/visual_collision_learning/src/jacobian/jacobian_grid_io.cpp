@@ -1,5 +1,8 @@
 #include "visual_collision_learning/jacobian/jacobian_grid_io.h"
 
+#include "visual_collision_learning/common/atomic_file.h"
+#include "visual_collision_learning/common/checksum.h"
+
 #include "visual_collision_learning/jacobian/config_error.h"
 
 #include <unistd.h>
@@ -25,20 +28,6 @@ const char kHeaderComment[] = "# visual_collision_learning image-Jacobian grid (
 const char kCellPrefix[] = "  - ";
 const char kChecksumKey[] = "checksum_fnv1a64: ";
 
-std::uint64_t fnv1a(const char* data, std::size_t size) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (std::size_t k = 0; k < size; ++k) {
-    h ^= static_cast<unsigned char>(data[k]);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-std::string hex64(std::uint64_t v) {
-  char buf[17];
-  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(v));
-  return buf;
-}
 
 /// %.17g (enough digits for every double to read back bit for bit), independent of the C locale; YAML's spelling of
 /// the non-finite values.
@@ -192,22 +181,13 @@ void saveJacobianGrid(const JacobianGrid& grid, const std::string& path) {
       out += "]}\n";
     }
   }
-  out += kChecksumKey + hex64(fnv1a(out.data(), out.size())) + "\n";
+  out += kChecksumKey + toHex64(fnv1a64(out.data(), out.size())) + "\n";
 
-  // Same directory as the target, so that rename() is atomic (same file system).
-  const std::string tmp = path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
-  auto fail = [&](const std::string& what) {
-    const int err = errno;
-    std::remove(tmp.c_str());
-    throw std::runtime_error("saveJacobianGrid: '" + path + "': " + what + ": " + std::strerror(err));
-  };
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) fail("cannot create temporary file '" + tmp + "'");
-  const bool written =
-      std::fwrite(out.data(), 1, out.size(), f) == out.size() && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-  const bool closed = std::fclose(f) == 0;
-  if (!written || !closed) fail("cannot write temporary file '" + tmp + "'");
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename '" + tmp + "' over it");
+  try {
+    writeFileAtomically(path, out);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("saveJacobianGrid: ") + e.what());
+  }
 }
 
 JacobianGrid loadJacobianGrid(const std::string& path) {
@@ -356,7 +336,7 @@ JacobianGrid loadJacobianGrid(const std::string& path) {
                                 "trailing data after the checksum line (line " + std::to_string(line_number()) + ")");
   }
   const std::string stored = checksum_line.substr(std::strlen(kChecksumKey));
-  const std::string actual = hex64(fnv1a(bytes.data(), checksum_offset));
+  const std::string actual = toHex64(fnv1a64(bytes.data(), checksum_offset));
   if (stored != actual) {
     throw JacobianGridFileError(
         path, "checksum mismatch (stored " + stored + ", computed " + actual + "): the file was edited or is corrupt");

@@ -13,11 +13,12 @@
 #include "visual_collision_learning/JacobianGrid.h"
 #include "visual_collision_learning/JacobianPrediction.h"
 #include "visual_collision_learning/StepResult.h"
-#include "visual_collision_learning/experiment/jacobian_evaluation.h"
+#include "visual_collision_learning/evaluation/jacobian_evaluation.h"
 #include "visual_collision_learning/sim/arm_kinematics.h"
 #include "visual_collision_learning/sim/pinhole_camera.h"
-#include "visual_collision_learning/experiment/body_evaluation.h"
-#include "visual_collision_learning/experiment/json.h"
+#include "visual_collision_learning/evaluation/body_evaluation.h"
+#include "visual_collision_learning/common/json.h"
+#include "visual_collision_learning/common/atomic_file.h"
 
 #include <cv_bridge/cv_bridge.h>
 #include <nodelet/nodelet.h>
@@ -76,11 +77,11 @@ struct BodyTally {
 };
 struct MatchTally {
   int pairs = 0;
-  experiment::HandMatchCounts counts;
+  evaluation::HandMatchCounts counts;
 };
 
 /// Sums the per-command results of the probes only: other commands (repositioning) are not scored.
-BodyTally tally(const std::map<std::uint32_t, experiment::BodyVerdict>& verdicts, const std::set<std::uint32_t>& probes) {
+BodyTally tally(const std::map<std::uint32_t, evaluation::BodyVerdict>& verdicts, const std::set<std::uint32_t>& probes) {
   BodyTally t;
   for (std::uint32_t id : probes) {
     auto it = verdicts.find(id);
@@ -93,7 +94,7 @@ BodyTally tally(const std::map<std::uint32_t, experiment::BodyVerdict>& verdicts
   return t;
 }
 
-MatchTally tally(const std::map<std::uint32_t, experiment::HandMatchCounts>& counts, const std::set<std::uint32_t>& probes) {
+MatchTally tally(const std::map<std::uint32_t, evaluation::HandMatchCounts>& counts, const std::set<std::uint32_t>& probes) {
   MatchTally t;
   for (std::uint32_t id : probes) {
     auto it = counts.find(id);
@@ -117,7 +118,7 @@ class EvaluatorNodelet : public nodelet::Nodelet {
   bool judgeBody(const BodyObservation& body);
   bool judgeMatches(const FeatureMatches& matches);
   void recordTrueJacobian(const BodyObservation& body, const cv::Mat& labels);
-  experiment::Json jacobianBlock();
+  Json jacobianBlock();
   void writeMetrics();
 
   // Subscriptions
@@ -138,8 +139,8 @@ class EvaluatorNodelet : public nodelet::Nodelet {
   sensor_msgs::CameraInfoConstPtr info_;
   std::deque<BodyObservationConstPtr> pending_bodies_;
   std::deque<FeatureMatchesConstPtr> pending_matches_;
-  std::map<std::string, std::map<std::uint32_t, experiment::BodyVerdict>> verdicts_;  // by matcher, command id
-  std::map<std::string, std::map<std::uint32_t, experiment::HandMatchCounts>> hand_;
+  std::map<std::string, std::map<std::uint32_t, evaluation::BodyVerdict>> verdicts_;  // by matcher, command id
+  std::map<std::string, std::map<std::uint32_t, evaluation::HandMatchCounts>> hand_;
   std::map<std::string, std::set<std::uint32_t>> probes_;  // by phase
   // Jacobian ground truth: the exact Jacobian of the 3-D point under each observed body, at q before.
   struct TrueJacobianSample {
@@ -273,8 +274,8 @@ bool EvaluatorNodelet::judgeBody(const BodyObservation& body) {
   const sensor_msgs::ImageConstPtr* labels = labels_.get(static_cast<std::int64_t>(body.header.stamp.toNSec()));
   if (!labels) return false;
   cv_bridge::CvImageConstPtr cv = cv_bridge::toCvShare(*labels, sensor_msgs::image_encodings::MONO8);
-  const experiment::BodyVerdict v =
-      experiment::judgeBody(cv->image, body.found, cv::Point2d(body.position.x, body.position.y), near_px_);
+  const evaluation::BodyVerdict v =
+      evaluation::judgeBody(cv->image, body.found, cv::Point2d(body.position.x, body.position.y), near_px_);
   BodyVerdictPtr verdict = boost::make_shared<BodyVerdict>();
   verdict->header = body.header;
   verdict->id = body.id;
@@ -299,7 +300,7 @@ bool EvaluatorNodelet::judgeMatches(const FeatureMatches& m) {
   const GroundTruthStateConstPtr* tb = truth_.get(before_stamp);
   const GroundTruthStateConstPtr* ta = truth_.get(after_stamp);
   if (!fb || !fa || !lb || !db || !tb || !ta || !info_) return false;
-  experiment::HandMatchInput in;
+  evaluation::HandMatchInput in;
   for (const Keypoint& k : (*fb)->keypoints) in.before_points.emplace_back(k.x, k.y);
   for (const Keypoint& k : (*fa)->keypoints) in.after_points.emplace_back(k.x, k.y);
   for (std::size_t i = 0; i < m.before_indices.size() && i < m.after_indices.size(); ++i) {
@@ -318,7 +319,7 @@ bool EvaluatorNodelet::judgeMatches(const FeatureMatches& m) {
   in.camera.height = static_cast<int>(info_->height);
   in.camera.world_from_optical = poseFromMsg((*tb)->left_camera_pose);
   in.tolerance_px = match_tolerance_px_;
-  const experiment::HandMatchCounts c = experiment::evaluateHandMatching(in);
+  const evaluation::HandMatchCounts c = evaluation::evaluateHandMatching(in);
   hand_[m.matcher][m.id] = c;
   return true;
 }
@@ -339,11 +340,11 @@ void EvaluatorNodelet::recordTrueJacobian(const BodyObservation& body, const cv:
   const Eigen::Vector3d world = rig_.left.backProject(body.position.x, body.position.y, z);
   const Eigen::Vector3d in_link = (link == 1 ? after.link1 : after.link2).inverse() * world;
   true_jacobians_[body.id] = {q_before, q_after - q_before,
-                              experiment::trueImageJacobian(*kinematics_, rig_.left, link, in_link, q_before)};
+                              evaluation::trueImageJacobian(*kinematics_, rig_.left, link, in_link, q_before)};
 }
 
-experiment::Json EvaluatorNodelet::jacobianBlock() {
-  using experiment::Json;
+Json EvaluatorNodelet::jacobianBlock() {
+  
   Json block = Json::object();
   const std::set<std::uint32_t>& learn = probes_["jacobian_learning"];
   const std::uint32_t n1 = grid_->n1, n2 = grid_->n2;
@@ -378,7 +379,7 @@ experiment::Json EvaluatorNodelet::jacobianBlock() {
         if (have_truth) {
           Eigen::Matrix2d est;
           est << grid_->J[4 * k], grid_->J[4 * k + 1], grid_->J[4 * k + 2], grid_->J[4 * k + 3];
-          e = experiment::relativeError(est, truth);
+          e = evaluation::relativeError(est, truth);
           errors.push_back(e);
         }
       }
@@ -440,7 +441,7 @@ void EvaluatorNodelet::onStatus(const ExperimentStatusConstPtr& msg) {
 }
 
 void EvaluatorNodelet::writeMetrics() {
-  using experiment::Json;
+  
   Json root = Json::object();
   root["seed"] = last_status_ ? static_cast<int>(last_status_->seed) : 0;
   root["aborted"] = last_status_ && last_status_->phase == "aborted";
@@ -508,7 +509,7 @@ void EvaluatorNodelet::writeMetrics() {
   root["timing"] = timing;
   const std::string path = results_dir_ + "/metrics.json";
   try {
-    experiment::writeFileAtomically(path, root.dump());
+    writeFileAtomically(path, root.dump());
     NODELET_INFO("wrote %s", path.c_str());
     std_msgs::StringPtr done = boost::make_shared<std_msgs::String>();
     done->data = path;

@@ -1,5 +1,8 @@
 #include "visual_collision_learning/vision/noise_feature_store.h"
 
+#include "visual_collision_learning/common/atomic_file.h"
+#include "visual_collision_learning/common/checksum.h"
+
 #include <opencv2/core/hal/hal.hpp>
 
 #include <unistd.h>
@@ -20,16 +23,11 @@ namespace vision {
 namespace {
 
 constexpr char kMagic[8] = {'V', 'C', 'L', 'N', 'O', 'I', 'S', 'E'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: the standard FNV-1a offset basis (1 had a digit missing)
 constexpr std::size_t kHeaderBytes = 8 + 4 + 4 + 8;
 constexpr std::size_t kRecordBytes = 5 * 4 + 4 + kDescriptorSize * 4;
 constexpr std::size_t kChecksumBytes = 8;
 
-std::uint64_t fnv1a(const unsigned char* data, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ data[i]) * 1099511628211ull;
-  return h;
-}
 
 // The format is little-endian; so is every platform this package builds on (x86-64, aarch64).
 template <typename T>
@@ -121,22 +119,13 @@ void NoiseFeatureStore::save(const std::string& path) const {
     const float* d = descriptors_.ptr<float>(static_cast<int>(i));
     for (int c = 0; c < kDescriptorSize; ++c) put<float>(bytes, d[c]);
   }
-  put<std::uint64_t>(bytes, fnv1a(bytes.data(), bytes.size()));
+  put<std::uint64_t>(bytes, fnv1a64(bytes.data(), bytes.size()));
 
-  // Same directory as the target, so that rename() is atomic (same file system).
-  const std::string tmp = path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
-  auto fail = [&](const std::string& what) {
-    const int err = errno;
-    std::remove(tmp.c_str());
-    throw std::runtime_error("NoiseFeatureStore::save: '" + path + "': " + what + ": " + std::strerror(err));
-  };
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) fail("cannot create temporary file '" + tmp + "'");
-  const bool written =
-      std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-  const bool closed = std::fclose(f) == 0;
-  if (!written || !closed) fail("cannot write temporary file '" + tmp + "'");
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename '" + tmp + "' over it");
+  try {
+    writeFileAtomically(path, std::string(bytes.begin(), bytes.end()));
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("NoiseFeatureStore::save: ") + e.what());
+  }
 }
 
 NoiseFeatureStore NoiseFeatureStore::load(const std::string& path) {
@@ -176,7 +165,7 @@ NoiseFeatureStore NoiseFeatureStore::load(const std::string& path) {
   }
   std::size_t checksum_offset = bytes.size() - kChecksumBytes;
   const auto stored = get<std::uint64_t>(bytes, checksum_offset);
-  const std::uint64_t actual = fnv1a(bytes.data(), bytes.size() - kChecksumBytes);
+  const std::uint64_t actual = fnv1a64(bytes.data(), bytes.size() - kChecksumBytes);
   if (stored != actual) throw NoiseStoreFileError(path, "checksum mismatch: the file is corrupt or was edited");
 
   NoiseFeatureStore store;

@@ -253,9 +253,9 @@ TEST_F(NoiseFeatureStoreFile, GarbageAndEditedFilesAreRefusedAndLeftAlone) {
   expectRefused("checksum mismatch");
 
   edited = whole;
-  edited[8] = 2;  // version
+  edited[8] = 3;  // version
   writeBytes(path_, edited);
-  expectRefused("unsupported format version 2");
+  expectRefused("unsupported format version 3");
 
   edited = whole;
   edited[12] = 64;  // descriptor size

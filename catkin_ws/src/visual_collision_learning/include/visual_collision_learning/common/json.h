@@ -7,7 +7,6 @@
 #include <vector>
 
 namespace visual_collision_learning {
-namespace experiment {
 
 /// A small JSON value for metrics.json: objects keep insertion order, numbers are doubles (NaN and Inf
 /// are written as null, which JSON can hold).
@@ -40,9 +39,4 @@ class Json {
   std::vector<std::pair<std::string, Json>> members_;
 };
 
-/// Writes `text` to `path` through a temporary file in the same folder and a rename, so that a reader
-/// (or a crash) never sees half a file. Throws std::runtime_error naming the path.
-void writeFileAtomically(const std::string& path, const std::string& text);
-
-}  // namespace experiment
 }  // namespace visual_collision_learning

@@ -1,4 +1,5 @@
-#include "visual_collision_learning/experiment/json.h"
+#include "visual_collision_learning/common/json.h"
+#include "visual_collision_learning/common/atomic_file.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace vcl = visual_collision_learning::experiment;
+namespace vcl = visual_collision_learning;
 
 TEST(Json, WritesNestedObjectsInInsertionOrder) {
   vcl::Json root = vcl::Json::object();

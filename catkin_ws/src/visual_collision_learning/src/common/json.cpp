@@ -1,4 +1,4 @@
-#include "visual_collision_learning/experiment/json.h"
+#include "visual_collision_learning/common/json.h"
 
 #include <cerrno>
 #include <cmath>
@@ -9,7 +9,6 @@
 #include <unistd.h>
 
 namespace visual_collision_learning {
-namespace experiment {
 
 Json& Json::operator[](const std::string& key) {
   if (type_ == Type::kNull) type_ = Type::kObject;
@@ -104,21 +103,4 @@ void Json::dumpTo(std::string& out, int indent, int depth) const {
   }
 }
 
-void writeFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
-    f << text;
-    f.flush();
-    if (!f) throw std::runtime_error("write to " + tmp + " failed: " + std::strerror(errno));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + why);
-  }
-}
-
-}  // namespace experiment
 }  // namespace visual_collision_learning

@@ -1,4 +1,4 @@
-#include "visual_collision_learning/experiment/jacobian_evaluation.h"
+#include "visual_collision_learning/evaluation/jacobian_evaluation.h"
 
 #include <gtest/gtest.h>
 
@@ -32,7 +32,7 @@ TEST(TrueImageJacobian, EqualsFiniteDifferencesOfTheProjection) {
   const Eigen::Vector2d q(0.3, 1.9);
   for (int link : {1, 2}) {
     const Eigen::Vector3d p(0.2, 0.01, 0.015);
-    const Eigen::Matrix2d analytic = vcl::experiment::trueImageJacobian(k, rig.left, link, p, q);
+    const Eigen::Matrix2d analytic = vcl::evaluation::trueImageJacobian(k, rig.left, link, p, q);
     EXPECT_LT((analytic - numericJacobian(k, rig.left, link, p, q)).norm(), 1e-4 * analytic.norm()) << "link " << link;
   }
 }
@@ -43,7 +43,7 @@ TEST(TrueImageJacobian, Link1PointIgnoresJoint2AndHandWorkedValue) {
   const vcl::sim::StereoRig rig = vcl::sim::makeStereoRig(scene.camera);
   // q = 0: a point 0.2 m out along link 1 (z = 0) moves along +y at 0.2 m/rad; the camera looks straight
   // down from 0.85 m with image up = world +y, so v decreases by fy * 0.2 / 0.85 px/rad.
-  const Eigen::Matrix2d j = vcl::experiment::trueImageJacobian(k, rig.left, 1, Eigen::Vector3d(0.2, 0, 0), Eigen::Vector2d(0, 0));
+  const Eigen::Matrix2d j = vcl::evaluation::trueImageJacobian(k, rig.left, 1, Eigen::Vector3d(0.2, 0, 0), Eigen::Vector2d(0, 0));
   EXPECT_NEAR(j(0, 0), 0.0, 1e-9);
   EXPECT_NEAR(j(1, 0), -600.0 * 0.2 / 0.85, 1e-9);
   EXPECT_EQ(j(0, 1), 0.0);
@@ -55,5 +55,5 @@ TEST(RelativeError, IsTheFrobeniusRatio) {
   t << 3, 0, 0, 4;
   Eigen::Matrix2d e = t;
   e(0, 0) += 0.5;
-  EXPECT_DOUBLE_EQ(vcl::experiment::relativeError(e, t), 0.5 / 5.0);
+  EXPECT_DOUBLE_EQ(vcl::evaluation::relativeError(e, t), 0.5 / 5.0);
 }

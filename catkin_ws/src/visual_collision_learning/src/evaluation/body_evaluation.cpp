@@ -1,10 +1,10 @@
-#include "visual_collision_learning/experiment/body_evaluation.h"
+#include "visual_collision_learning/evaluation/body_evaluation.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace visual_collision_learning {
-namespace experiment {
+namespace evaluation {
 namespace {
 
 bool isArm(std::uint8_t label) { return label == 1 || label == 2; }
@@ -72,5 +72,5 @@ HandMatchCounts evaluateHandMatching(const HandMatchInput& in) {
   return counts;
 }
 
-}  // namespace experiment
+}  // namespace evaluation
 }  // namespace visual_collision_learning

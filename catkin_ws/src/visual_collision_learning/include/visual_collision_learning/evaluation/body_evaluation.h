@@ -7,7 +7,7 @@
 #include <vector>
 
 namespace visual_collision_learning {
-namespace experiment {
+namespace evaluation {
 
 /// Ground-truth judgement of one body observation (paper §4.2: "around the link" and "on the link").
 struct BodyVerdict {
@@ -63,5 +63,5 @@ struct HandMatchCounts {
 /// camera), and how the matcher did on it. Keypoints without depth or off the hand are not counted.
 HandMatchCounts evaluateHandMatching(const HandMatchInput& input);
 
-}  // namespace experiment
+}  // namespace evaluation
 }  // namespace visual_collision_learning

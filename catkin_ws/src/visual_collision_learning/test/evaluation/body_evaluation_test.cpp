@@ -1,10 +1,10 @@
-#include "visual_collision_learning/experiment/body_evaluation.h"
+#include "visual_collision_learning/evaluation/body_evaluation.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace vcl = visual_collision_learning::experiment;
+namespace vcl = visual_collision_learning::evaluation;
 
 namespace {
 
