@@ -8,18 +8,18 @@ experiment_driver:
     min_step: 0.0349          # 2 deg
     max_step: 0.0873          # 5 deg
     body_timeout: 10.0
-  jacobian_learning:          # paper Sec. 4.2: n1 x n2 grid postures, four tests each, then held-out commands
-    n1: 11
-    n2: 11
+  jacobian_learning:          # paper Sec. 4.2: four tests at each node of the estimator's grid, then held-out commands
     dq: [0.0872665, 0.1745329]  # the tests: +-5 deg on q1, +-10 deg on q2
-    held_out: 40
+    held_out: 40              # random postures, one small command each, never learned from
+    sequence: 40              # chained small commands from one posture: x(t) + J dq against the next body
+    held_out_step: [0.0349, 0.0873]  # |dq| of both [rad] (2..5 deg)
+    body_timeout: 10.0
+    grid_timeout: 30.0        # wait for the estimator's latched jacobian_grid [s]
 
 jacobian_estimator:
-  grid:                       # must match the driver's sweep (the scene's joint range)
-    n1: 11
+  grid:                       # n1 x n2 nodes over the arm's joint range (the scene's arm/q_min, q_max; on a
+    n1: 11                    # real arm its own limits); the driver's sweep visits the nodes it announces
     n2: 11
-    q_min: [0.0, 0.8726646]
-    q_max: [0.8726646, 2.6179939]
   assign_tolerance: 0.001     # a sample belongs to a node when its command starts within this of it [rad]
   min_samples: 3
   max_condition: 1000.0

@@ -28,6 +28,8 @@
   <node pkg="nodelet" type="nodelet" name="jacobian_estimator"
         args="load visual_collision_learning/JacobianEstimator $(arg manager) --no-bond" output="screen">
     <param name="model_path" value="$(arg results_dir)/models/jacobian.yml"/>
+    <!-- Only scene/arm/q_min and q_max are read: the grid spans the arm's joint limits. -->
+    <rosparam command="load" file="$(arg scene)" ns="scene"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="evaluator"
         args="load visual_collision_learning/Evaluator $(arg manager) --no-bond" output="screen">

@@ -18,5 +18,18 @@ std::vector<Eigen::Vector2d> axisTestDisplacements(double dq1_rad, double dq2_ra
 
 std::vector<Eigen::Vector2d> defaultTestDisplacements() { return axisTestDisplacements(degToRad(5.0), degToRad(10.0)); }
 
+std::vector<Eigen::Vector2d> nodeTestDisplacements(const JacobianGridSpec& spec, int i, int j, double dq1_rad,
+                                                   double dq2_rad) {
+  const Eigen::Vector2d node = spec.nodePosture(i, j);
+  std::vector<Eigen::Vector2d> tests = axisTestDisplacements(dq1_rad, dq2_rad);
+  for (Eigen::Vector2d& dq : tests) {
+    for (int axis = 0; axis < 2; ++axis) {
+      const double to = node[axis] + dq[axis];
+      if (to > spec.q_max[axis] + 1e-9 || to < spec.q_min[axis] - 1e-9) dq[axis] *= -0.5;
+    }
+  }
+  return tests;
+}
+
 }  // namespace jacobian
 }  // namespace visual_collision_learning

@@ -79,10 +79,16 @@ void JacobianEstimatorNodelet::onInit() {
     ParamReader g = p.child("grid");
     g.get("n1", spec.n1);
     g.get("n2", spec.n2);
-    std::array<double, 2> q_min{{spec.q_min[0], spec.q_min[1]}}, q_max{{spec.q_max[0], spec.q_max[1]}};
-    g.get("q_min", q_min);
-    g.get("q_max", q_max);
     g.rejectUnknown();
+    // The grid spans the arm's joint limits: the arm section of the scene file (or of a real arm's file),
+    // loaded into ~scene. Nothing else of the scene is read here: it is no business of a learner.
+    ParamReader arm = p.child("scene").child("arm");
+    std::array<double, 2> q_min{{std::nan(""), std::nan("")}}, q_max = q_min;
+    if (!arm.has("q_min") || !arm.has("q_max")) {
+      throw ParamError(arm.fullName("q_min") + " and q_max: required, the arm's joint limits [rad]");
+    }
+    arm.get("q_min", q_min);
+    arm.get("q_max", q_max);
     spec.q_min = Eigen::Vector2d(q_min[0], q_min[1]);
     spec.q_max = Eigen::Vector2d(q_max[0], q_max[1]);
     spec.validate();

@@ -46,6 +46,7 @@ class ParamReader {
   /// Throws ParamError listing keys that were present but never read.
   void rejectUnknown() const;
   std::string fullName(const std::string& key) const { return name_ + "/" + key; }
+  const std::string& name() const { return name_; }
 
  private:
   static double toDouble(const XmlRpc::XmlRpcValue& v, const std::string& name);

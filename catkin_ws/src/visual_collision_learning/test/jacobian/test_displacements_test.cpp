@@ -38,3 +38,23 @@ TEST(TestDisplacements, NonPositiveOrNonFiniteStepsThrow) {
   EXPECT_THROW(jac::axisTestDisplacements(std::numeric_limits<double>::quiet_NaN(), 0.1), std::invalid_argument);
   EXPECT_THROW(jac::axisTestDisplacements(0.1, std::numeric_limits<double>::infinity()), std::invalid_argument);
 }
+
+TEST(TestDisplacements, NodeTestsTurnInwardAtTheJointLimits) {
+  jac::JacobianGridSpec spec;  // 11 x 11 over [0, 50] x [50, 150] deg: nodes every 5 and 10 deg
+  const double d1 = 5.0 * M_PI / 180.0, d2 = 10.0 * M_PI / 180.0;
+  // An inner node: the paper's four tests unchanged.
+  auto inner = jac::nodeTestDisplacements(spec, 5, 5, d1, d2);
+  ASSERT_EQ(inner.size(), 4u);
+  EXPECT_EQ(inner[0], Eigen::Vector2d(d1, 0.0));
+  EXPECT_EQ(inner[1], Eigen::Vector2d(-d1, 0.0));
+  EXPECT_EQ(inner[2], Eigen::Vector2d(0.0, d2));
+  EXPECT_EQ(inner[3], Eigen::Vector2d(0.0, -d2));
+  // The corner (0, 10): q1 on its lower limit, q2 on its upper one.
+  auto corner = jac::nodeTestDisplacements(spec, 0, 10, d1, d2);
+  EXPECT_EQ(corner[0], Eigen::Vector2d(d1, 0.0));
+  EXPECT_EQ(corner[1], Eigen::Vector2d(d1 / 2, 0.0));   // -d1 would leave q1 >= 0
+  EXPECT_EQ(corner[2], Eigen::Vector2d(0.0, -d2 / 2));  // +d2 would leave q2 <= 150 deg
+  EXPECT_EQ(corner[3], Eigen::Vector2d(0.0, -d2));
+  EXPECT_THROW(jac::nodeTestDisplacements(spec, 11, 0, d1, d2), std::out_of_range);
+  EXPECT_THROW(jac::nodeTestDisplacements(spec, 0, 0, 0.0, d2), std::invalid_argument);
+}

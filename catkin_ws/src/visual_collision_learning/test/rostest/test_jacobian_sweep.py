@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""A 3 x 3 Jacobian sweep yields a latched jacobian_grid with every cell valid and plausible values."""
+"""A 3 x 3 Jacobian sweep yields a latched jacobian_grid over the scene's joint range, every cell valid."""
 import math
 import threading
 import unittest
@@ -20,6 +20,11 @@ class JacobianSweepTest(unittest.TestCase):
         # A late subscriber still gets the grid: it is latched.
         grid = rospy.wait_for_message('jacobian_grid', JacobianGrid, timeout=10)
         self.assertEqual((grid.n1, grid.n2), (3, 3))
+        # The grid follows the scene's joint limits (not the default scene's), with no other edit.
+        arm = rospy.get_param('~scene/arm')
+        for k in range(2):
+            self.assertAlmostEqual(grid.q_min[k], arm['q_min'][k], places=9)
+            self.assertAlmostEqual(grid.q_max[k], arm['q_max'][k], places=9)
         self.assertEqual(list(grid.valid), [1] * 9, 'invalid cells: %s' % list(grid.valid))
         self.assertTrue(all(s >= 3 for s in grid.samples))
         for k in range(9):

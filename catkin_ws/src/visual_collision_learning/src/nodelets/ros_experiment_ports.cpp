@@ -1,0 +1,160 @@
+#include "ros_experiment_ports.h"
+
+#include "jacobian_conversions.h"
+#include "visual_collision_learning/MotorCommand.h"
+
+#include <geometry_msgs/Quaternion.h>
+
+#include <chrono>
+#include <cmath>
+
+namespace visual_collision_learning {
+
+template <typename M>
+boost::shared_ptr<const M> IdMailbox<M>::take(std::uint32_t id, double timeout_s) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!stop_ && ros::ok() && !items_.count(id)) {
+    if (cond_.wait_until(lock, deadline) == std::cv_status::timeout) break;
+  }
+  auto it = items_.find(id);
+  if (it == items_.end()) return nullptr;
+  boost::shared_ptr<const M> m = it->second;
+  items_.erase(it);
+  return m;
+}
+
+RosArmPort::RosArmPort(ros::NodeHandle& nh, const experiment::JointLimits& limits, double step_timeout,
+                       const std::atomic<bool>& stop)
+    : steps_(stop), limits_(limits), step_timeout_(step_timeout), stop_(stop) {
+  command_pub_ = nh.advertise<MotorCommand>("arm/command", 10);
+  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, [this](const StepResultConstPtr& m) { steps_.put(m->id, m); });
+}
+
+experiment::ArmStep RosArmPort::move(const Eigen::Vector2d& q, Mode mode) {
+  if (stop_ || !ros::ok()) throw experiment::PortError("shutting down");
+  MotorCommandPtr cmd = boost::make_shared<MotorCommand>();
+  cmd->header.stamp = ros::Time::now();
+  cmd->id = next_id_++;
+  cmd->mode = mode == Mode::kRelative ? MotorCommand::RELATIVE : MotorCommand::ABSOLUTE;
+  cmd->q = {q[0], q[1]};
+  command_pub_.publish(MotorCommandConstPtr(cmd));
+  ++commands_;
+  const StepResultConstPtr step = steps_.take(cmd->id, step_timeout_);
+  if (stop_ || !ros::ok()) throw experiment::PortError("shutting down");
+  if (!step) {
+    throw experiment::PortError("no arm/step for command " + std::to_string(cmd->id) + " within " +
+                                std::to_string(step_timeout_) + " s: is the arm (simulator) running?");
+  }
+  if (step->q_before.size() != 2 || step->q_after.size() != 2 || step->dq_commanded.size() != 2) {
+    throw experiment::PortError("arm/step for command " + std::to_string(cmd->id) + " does not carry 2 joints");
+  }
+  experiment::ArmStep out;
+  out.id = step->id;
+  out.accepted = step->accepted;
+  out.clamped = step->clamped;
+  out.reason = step->reason;
+  out.q_before = Eigen::Vector2d(step->q_before[0], step->q_before[1]);
+  out.q_after = Eigen::Vector2d(step->q_after[0], step->q_after[1]);
+  out.dq_commanded = Eigen::Vector2d(step->dq_commanded[0], step->dq_commanded[1]);
+  return out;
+}
+
+RosPerceptionPort::RosPerceptionPort(ros::NodeHandle& nh, const std::atomic<bool>& stop) : bodies_(stop), stop_(stop) {
+  body_sub_ = nh.subscribe<BodyObservation>("body", 50, [this](const BodyObservationConstPtr& m) { bodies_.put(m->id, m); });
+  grid_sub_ = nh.subscribe<JacobianGrid>("jacobian_grid", 1, [this](const JacobianGridConstPtr& m) {
+    std::lock_guard<std::mutex> lock(grid_mutex_);
+    grid_ = m;
+  });
+}
+
+std::optional<experiment::BodySighting> RosPerceptionPort::body(std::uint32_t command_id, double timeout_s) {
+  const BodyObservationConstPtr m = bodies_.take(command_id, timeout_s);
+  if (!m) return std::nullopt;
+  experiment::BodySighting b;
+  b.id = m->id;
+  b.found = m->found;
+  b.position = Eigen::Vector2d(m->position.x, m->position.y);
+  b.reason = m->reason;
+  return b;
+}
+
+jacobian::JacobianGridSpec RosPerceptionPort::jacobianGrid(double timeout_s) {
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
+  while (!stop_ && ros::ok()) {
+    {
+      std::lock_guard<std::mutex> lock(grid_mutex_);
+      if (grid_) return fromMessage(*grid_).spec();
+    }
+    if (ros::WallTime::now() > deadline) break;
+    ros::WallDuration(0.05).sleep();
+  }
+  throw experiment::PortError("no jacobian_grid within " + std::to_string(timeout_s) +
+                              " s: is the Jacobian estimator running?");
+}
+
+void RosScenePort::setObstacles(const std::vector<experiment::ObstaclePlacement>& obstacles) {
+  SetObstacles srv;
+  for (const experiment::ObstaclePlacement& o : obstacles) {
+    Obstacle msg;
+    msg.name = o.name;
+    msg.pose.position.x = o.position[0];
+    msg.pose.position.y = o.position[1];
+    msg.pose.position.z = o.position[2];
+    msg.pose.orientation.z = std::sin(o.yaw / 2);
+    msg.pose.orientation.w = std::cos(o.yaw / 2);
+    msg.size.x = o.size[0];
+    msg.size.y = o.size[1];
+    msg.size.z = o.size[2];
+    srv.request.obstacles.push_back(msg);
+  }
+  if (!client_.call(srv)) throw experiment::PortError("sim/set_obstacles did not answer");
+  if (!srv.response.success) throw experiment::PortError("sim/set_obstacles refused: " + srv.response.message);
+}
+
+RosProgressPort::RosProgressPort(ros::NodeHandle& nh, std::string logger, std::vector<std::string> phases,
+                                 std::uint32_t seed, const RosArmPort& arm)
+    : logger_(std::move(logger)), phases_(std::move(phases)), seed_(seed), arm_(arm) {
+  status_pub_ = nh.advertise<ExperimentStatus>("experiment/status", 10, true);
+}
+
+void RosProgressPort::report(const experiment::Progress& p) {
+  if (p.phase != phase_) {
+    phase_ = p.phase;
+    phase_start_ = ros::WallTime::now();
+    phase_first_command_ = arm_.commandsSent();
+  }
+  ExperimentStatusPtr s = boost::make_shared<ExperimentStatus>();
+  s->header.stamp = ros::Time::now();
+  s->phases = phases_;
+  // The evaluator scores a probe by the set it belongs to; a phase's last status names the phase.
+  s->phase = p.phase_done ? p.phase : p.probe_set;
+  s->index = p.index;
+  s->total = p.total;
+  s->phase_done = p.phase_done;
+  s->experiment_done = false;
+  s->phase_wall_s = (ros::WallTime::now() - phase_start_).toSec();
+  s->commands = arm_.commandsSent() - phase_first_command_;
+  s->seed = seed_;
+  s->probe_id = p.probe_id;
+  status_pub_.publish(ExperimentStatusConstPtr(s));
+}
+
+void RosProgressPort::info(const std::string& line) { ROS_INFO_STREAM_NAMED(logger_, line); }
+void RosProgressPort::warn(const std::string& line) { ROS_WARN_STREAM_NAMED(logger_, line); }
+
+void RosProgressPort::finish(bool aborted) {
+  ExperimentStatusPtr s = boost::make_shared<ExperimentStatus>();
+  s->header.stamp = ros::Time::now();
+  s->phases = phases_;
+  s->phase = aborted ? "aborted" : (phases_.empty() ? "" : phases_.back());
+  s->phase_done = true;
+  s->experiment_done = true;
+  s->seed = seed_;
+  status_pub_.publish(ExperimentStatusConstPtr(s));
+}
+
+template class IdMailbox<StepResult>;
+template class IdMailbox<BodyObservation>;
+
+}  // namespace visual_collision_learning

@@ -1,0 +1,114 @@
+#pragma once
+
+// The experiment's ports (experiment/ports.h) over ROS topics and services, for the ExperimentDriver.
+
+#include "visual_collision_learning/BodyObservation.h"
+#include "visual_collision_learning/ExperimentStatus.h"
+#include "visual_collision_learning/JacobianGrid.h"
+#include "visual_collision_learning/SetObstacles.h"
+#include "visual_collision_learning/StepResult.h"
+#include "visual_collision_learning/experiment/ports.h"
+
+#include <ros/ros.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace visual_collision_learning {
+
+/// Waits on messages keyed by command id; every wait ends on arrival, on timeout or on shutdown.
+template <typename M>
+class IdMailbox {
+ public:
+  explicit IdMailbox(const std::atomic<bool>& stop) : stop_(stop) {}
+  void put(std::uint32_t id, const boost::shared_ptr<const M>& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    items_[id] = m;
+    while (items_.size() > 1000) items_.erase(items_.begin());  // answers nobody waits for any more
+    cond_.notify_all();
+  }
+  /// nullptr on timeout or shutdown.
+  boost::shared_ptr<const M> take(std::uint32_t id, double timeout_s);
+  void wakeAll() { cond_.notify_all(); }
+
+ private:
+  const std::atomic<bool>& stop_;
+  std::mutex mutex_;
+  std::condition_variable cond_;
+  std::map<std::uint32_t, boost::shared_ptr<const M>> items_;
+};
+
+class RosArmPort : public experiment::ArmPort {
+ public:
+  RosArmPort(ros::NodeHandle& nh, const experiment::JointLimits& limits, double step_timeout, const std::atomic<bool>& stop);
+  experiment::ArmStep move(const Eigen::Vector2d& q, Mode mode) override;
+  experiment::JointLimits jointLimits() const override { return limits_; }
+  std::uint32_t commandsSent() const { return commands_; }
+  bool connected() const { return command_pub_.getNumSubscribers() > 0; }
+  void wakeAll() { steps_.wakeAll(); }
+
+ private:
+  ros::Publisher command_pub_;
+  ros::Subscriber step_sub_;
+  IdMailbox<StepResult> steps_;
+  experiment::JointLimits limits_;
+  double step_timeout_;
+  const std::atomic<bool>& stop_;
+  std::uint32_t next_id_ = 1;
+  std::atomic<std::uint32_t> commands_{0};
+};
+
+class RosPerceptionPort : public experiment::PerceptionPort {
+ public:
+  RosPerceptionPort(ros::NodeHandle& nh, const std::atomic<bool>& stop);
+  std::optional<experiment::BodySighting> body(std::uint32_t command_id, double timeout_s) override;
+  jacobian::JacobianGridSpec jacobianGrid(double timeout_s) override;
+  bool connected() const { return body_sub_.getNumPublishers() > 0; }
+  void wakeAll() { bodies_.wakeAll(); }
+
+ private:
+  ros::Subscriber body_sub_, grid_sub_;
+  IdMailbox<BodyObservation> bodies_;
+  std::mutex grid_mutex_;
+  JacobianGridConstPtr grid_;
+  const std::atomic<bool>& stop_;
+};
+
+/// sim/set_obstacles; on a real arm there is no such service and the driver has no scene port.
+class RosScenePort : public experiment::ScenePort {
+ public:
+  explicit RosScenePort(ros::NodeHandle& nh) : client_(nh.serviceClient<SetObstacles>("sim/set_obstacles")) {}
+  void setObstacles(const std::vector<experiment::ObstaclePlacement>& obstacles) override;
+  bool available() { return client_.waitForExistence(ros::Duration(5.0)); }
+
+ private:
+  ros::ServiceClient client_;
+};
+
+/// experiment/status (latched) and the console, under the driver's logger name.
+class RosProgressPort : public experiment::ProgressPort {
+ public:
+  RosProgressPort(ros::NodeHandle& nh, std::string logger, std::vector<std::string> phases, std::uint32_t seed,
+                  const RosArmPort& arm);
+  void report(const experiment::Progress& progress) override;
+  void info(const std::string& line) override;
+  void warn(const std::string& line) override;
+  /// The last status: experiment_done, with phase "aborted" when the run failed.
+  void finish(bool aborted);
+
+ private:
+  ros::Publisher status_pub_;
+  std::string logger_;
+  std::vector<std::string> phases_;
+  std::uint32_t seed_;
+  const RosArmPort& arm_;
+  std::string phase_;
+  ros::WallTime phase_start_;
+  std::uint32_t phase_first_command_ = 0;
+};
+
+}  // namespace visual_collision_learning

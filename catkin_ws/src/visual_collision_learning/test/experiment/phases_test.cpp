@@ -1,0 +1,197 @@
+// The phases against a fake arm: the commands they send, what they label as probes, how they fail.
+#include "fake_ports.h"
+
+#include "visual_collision_learning/common/config_error.h"
+#include "visual_collision_learning/experiment/body_acquisition_plan.h"
+#include "visual_collision_learning/experiment/phases/body_acquisition_phase.h"
+#include "visual_collision_learning/experiment/phases/jacobian_learning_phase.h"
+#include "visual_collision_learning/jacobian/test_displacements.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+namespace ex = visual_collision_learning::experiment;
+namespace jac = visual_collision_learning::jacobian;
+using ex::testing::FakeArm;
+using ex::testing::FakePerception;
+using ex::testing::FakeScene;
+using ex::testing::RecordingProgress;
+using visual_collision_learning::ConfigError;
+
+namespace {
+
+ex::JointLimits paperLimits() {
+  ex::JointLimits l;
+  l.q_min = Eigen::Vector2d(0.0, jac::degToRad(50));
+  l.q_max = Eigen::Vector2d(jac::degToRad(50), jac::degToRad(150));
+  return l;
+}
+
+struct Rig {
+  FakeArm arm{paperLimits()};
+  FakePerception perception;
+  FakeScene scene;
+  RecordingProgress progress;
+  ex::PhaseContext context{arm, perception, &scene, progress, 5};
+};
+
+std::map<std::string, int> probesBySet(const std::vector<ex::Progress>& reports) {
+  std::map<std::string, int> n;
+  for (const ex::Progress& p : reports) {
+    if (p.probe_id != 0) ++n[p.probe_set];
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST(BodyAcquisitionPhase, SendsThePlansPosturesAndProbesAndLabelsEachProbe) {
+  Rig rig;
+  ex::BodyAcquisitionPhase phase({3, 0.03, 0.05, 1.0});
+  phase.run(rig.context);
+  ex::BodyAcquisitionParams params;
+  params.poses = 3;
+  params.min_step = 0.03;
+  params.max_step = 0.05;
+  params.seed = 5;  // the context's seed
+  params.q_min = {0.0, jac::degToRad(50)};
+  params.q_max = {jac::degToRad(50), jac::degToRad(150)};
+  const std::vector<ex::BodyProbe> plan = ex::makeBodyAcquisitionPlan(params);
+  ASSERT_EQ(rig.arm.sent.size(), 6u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(rig.arm.sent[2 * k].mode, ex::ArmPort::Mode::kAbsolute);
+    EXPECT_EQ(rig.arm.sent[2 * k].q, plan[k].posture);
+    EXPECT_EQ(rig.arm.sent[2 * k + 1].mode, ex::ArmPort::Mode::kRelative);
+    EXPECT_EQ(rig.arm.sent[2 * k + 1].q, plan[k].displacement);
+  }
+  // Bodies are asked for the probes (ids 2, 4, 6) only; the repositioning moves are not probes.
+  EXPECT_EQ(rig.perception.asked, (std::vector<std::uint32_t>{2, 4, 6}));
+  ASSERT_EQ(rig.progress.reports.size(), 5u);  // start, three probes, done
+  EXPECT_EQ(rig.progress.reports[0].index, 0u);
+  EXPECT_EQ(rig.progress.reports[3].probe_id, 6u);
+  EXPECT_EQ(rig.progress.reports[3].index, 3u);
+  EXPECT_EQ(rig.progress.reports[3].total, 3u);
+  EXPECT_TRUE(rig.progress.reports[4].phase_done);
+  EXPECT_EQ(rig.progress.reports[4].probe_id, 0u);
+  EXPECT_EQ(probesBySet(rig.progress.reports), (std::map<std::string, int>{{"body_acquisition", 3}}));
+  ASSERT_EQ(rig.scene.calls.size(), 1u);  // the workspace is cleared first
+  EXPECT_TRUE(rig.scene.calls[0].empty());
+  EXPECT_TRUE(rig.progress.warnings.empty());
+}
+
+TEST(BodyAcquisitionPhase, AMissingBodyIsWarnedAboutAndTheRunGoesOn) {
+  Rig rig;
+  rig.perception.missing = {4};
+  ex::BodyAcquisitionPhase({3, 0.03, 0.05, 1.0}).run(rig.context);
+  ASSERT_EQ(rig.progress.warnings.size(), 1u);
+  EXPECT_NE(rig.progress.warnings[0].find("command 4"), std::string::npos);
+  EXPECT_EQ(rig.arm.sent.size(), 6u);
+}
+
+TEST(BodyAcquisitionPhase, OnARealArmWithoutSceneItAsksForAClearWorkspace) {
+  Rig rig;
+  ex::PhaseContext no_scene{rig.arm, rig.perception, nullptr, rig.progress, 5};
+  ex::BodyAcquisitionPhase({1, 0.03, 0.05, 1.0}).run(no_scene);
+  ASSERT_EQ(rig.progress.warnings.size(), 1u);
+  EXPECT_NE(rig.progress.warnings[0].find("clear"), std::string::npos);
+}
+
+TEST(BodyAcquisitionPhase, ProbesLargerThanTheArmsRangeAreAConfigError) {
+  Rig rig;
+  ex::JointLimits tiny;
+  tiny.q_min = Eigen::Vector2d(0, 0);
+  tiny.q_max = Eigen::Vector2d(0.05, 0.05);
+  FakeArm arm(tiny);
+  ex::PhaseContext context{arm, rig.perception, &rig.scene, rig.progress, 1};
+  EXPECT_THROW(ex::BodyAcquisitionPhase({3, 0.03, 0.05, 1.0}).run(context), ConfigError);
+  EXPECT_TRUE(arm.sent.empty());
+}
+
+namespace {
+
+ex::JacobianLearningPhase::Config jacobianConfig(int held_out, int sequence) {
+  ex::JacobianLearningPhase::Config c;
+  c.dq = Eigen::Vector2d(jac::degToRad(5), jac::degToRad(10));
+  c.held_out = held_out;
+  c.sequence = sequence;
+  c.min_step = 0.03;
+  c.max_step = 0.05;
+  c.body_timeout = 1.0;
+  c.grid_timeout = 1.0;
+  return c;
+}
+
+}  // namespace
+
+TEST(JacobianLearningPhase, VisitsTheAnnouncedGridsNodesWithTheJacobianModulesTests) {
+  Rig rig;
+  rig.perception.grid.n1 = 3;
+  rig.perception.grid.n2 = 3;  // over the paper's range: nodes every 25 and 50 deg
+  ex::JacobianLearningPhase(jacobianConfig(2, 3)).run(rig.context);
+  // 9 nodes x 4 tests x (go to the node, test) + 2 held-out x 2 + the sequence's start + 3 chained.
+  ASSERT_EQ(rig.arm.sent.size(), 9u * 8 + 4 + 1 + 3);
+  std::size_t k = 0;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const auto tests = jac::nodeTestDisplacements(rig.perception.grid, i, j, jac::degToRad(5), jac::degToRad(10));
+      for (const Eigen::Vector2d& dq : tests) {
+        EXPECT_EQ(rig.arm.sent[k].mode, ex::ArmPort::Mode::kAbsolute);
+        EXPECT_TRUE(rig.arm.sent[k].q.isApprox(rig.perception.grid.nodePosture(i, j), 1e-12));
+        EXPECT_EQ(rig.arm.sent[k + 1].mode, ex::ArmPort::Mode::kRelative);
+        EXPECT_EQ(rig.arm.sent[k + 1].q, dq);
+        k += 2;
+      }
+    }
+  }
+  EXPECT_EQ(probesBySet(rig.progress.reports),
+            (std::map<std::string, int>{{"jacobian_learning", 36}, {"jacobian_prediction", 2}, {"jacobian_sequence", 3}}));
+  EXPECT_TRUE(rig.progress.reports.back().phase_done);
+  EXPECT_EQ(rig.progress.reports.back().total, 9u + 2 + 3);
+}
+
+TEST(JacobianLearningPhase, TheSequenceIsChainedAndStaysWithinTheJointLimits) {
+  Rig rig;
+  rig.perception.grid.n1 = 2;
+  rig.perception.grid.n2 = 2;
+  ex::JacobianLearningPhase(jacobianConfig(0, 200)).run(rig.context);
+  const std::size_t first = 4u * 8;  // after the sweep: the sequence's start posture
+  ASSERT_EQ(rig.arm.sent.size(), first + 1 + 200);
+  EXPECT_EQ(rig.arm.sent[first].mode, ex::ArmPort::Mode::kAbsolute);
+  const ex::JointLimits l = paperLimits();
+  for (std::size_t s = first + 1; s < rig.arm.steps.size(); ++s) {
+    const ex::ArmStep& step = rig.arm.steps[s];
+    EXPECT_EQ(rig.arm.sent[s].mode, ex::ArmPort::Mode::kRelative);
+    EXPECT_EQ(step.q_before, rig.arm.steps[s - 1].q_after);  // chained: no return to a posture
+    const double length = rig.arm.sent[s].q.norm();
+    EXPECT_GE(length, 0.03 - 1e-12);
+    EXPECT_LE(length, 0.05 + 1e-12);
+    EXPECT_TRUE((step.q_after - l.q_min).minCoeff() >= 0 && (l.q_max - step.q_after).minCoeff() >= 0)
+        << "left the joint range at command " << s;
+  }
+}
+
+TEST(JacobianLearningPhase, AGridBeyondTheArmsLimitsOrNoGridStopsThePhaseBeforeAnyCommand) {
+  Rig rig;
+  rig.perception.grid.q_max[0] = jac::degToRad(60);  // the arm stops at 50 deg
+  EXPECT_THROW(ex::JacobianLearningPhase(jacobianConfig(0, 0)).run(rig.context), ConfigError);
+  EXPECT_TRUE(rig.arm.sent.empty());
+  Rig none;
+  none.perception.has_grid = false;
+  EXPECT_THROW(ex::JacobianLearningPhase(jacobianConfig(0, 0)).run(none.context), ex::PortError);
+  EXPECT_TRUE(none.arm.sent.empty());
+}
+
+TEST(JacobianLearningPhase, TheFactoryNamesABadValue) {
+  ex::MapConfigSource c("/d/jacobian_learning", {{"dq", {0.1, 0.6}}, {"held_out", {1}}, {"sequence", {1}},
+                                                 {"held_out_step", {0.03, 0.05}}, {"body_timeout", {1}},
+                                                 {"grid_timeout", {1}}});
+  try {
+    ex::makeJacobianLearningPhase(c);
+    FAIL() << "no exception";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.parameter(), "/d/jacobian_learning/dq");
+  }
+  c.set("dq", {0.1, 0.2});
+  EXPECT_NE(ex::makeJacobianLearningPhase(c), nullptr);
+}
