@@ -7,6 +7,8 @@ geometry_msgs/Point contact_point   # world frame, valid when blocked
 string contact_link            # link1 or link2, empty when not blocked
 string contact_obstacle        # obstacle name, empty when not blocked
 float64[] q                    # radians, posture after the command
+string[] obstacle_names        # every obstacle of the scene, in order
+float64[] obstacle_distances   # [m] least distance between the arm and each obstacle at q (< 0: penetrating)
 geometry_msgs/Pose link1_pose  # world frame, origin at joint 1, x along the link
 geometry_msgs/Pose link2_pose  # world frame, origin at joint 2
 geometry_msgs/Pose tool_pose   # world frame, link 2's tip

@@ -127,7 +127,7 @@ class Sweep:
         blocked = self.command([0.0, deg(60)])
         summary['blocked_command'] = {'reason': blocked.reason, 'q_before': list(blocked.q_before),
                                       'q_after': list(blocked.q_after)}
-        summary['blocked'] += int('blocked' in blocked.reason)
+        summary['blocked'] += int(list(blocked.q_after) == list(blocked.q_before))  # arm/step names no contact
         self.save_figure(blocked, 'blocked_by_obstacle', 'q2 +60 deg into box_a: blocked, q unchanged')
         # 3. The same command once the obstacle is gone.
         self.set_obstacles([])

@@ -3,14 +3,13 @@
 // nodelets in the same manager receive it without serialisation or copy.
 #include "param_reader.h"
 #include "scene_params.h"
+#include "sim_conversions.h"
 
-#include "visual_collision_learning/GroundTruthState.h"
 #include "visual_collision_learning/MotorCommand.h"
 #include "visual_collision_learning/SetObstacles.h"
 #include "visual_collision_learning/StepResult.h"
 #include "visual_collision_learning/sim/simulator.h"
 
-#include <geometry_msgs/TransformStamped.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
@@ -21,48 +20,12 @@
 #include <std_msgs/UInt64MultiArray.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
-#include <visualization_msgs/MarkerArray.h>
 
 #include <deque>
 #include <memory>
 #include <mutex>
 
 namespace visual_collision_learning {
-
-namespace {
-
-sensor_msgs::ImagePtr makeImage(const std_msgs::Header& header, int width, int height, const std::string& encoding,
-                                int bytes_per_pixel) {
-  sensor_msgs::ImagePtr image = boost::make_shared<sensor_msgs::Image>();
-  image->header = header;
-  image->width = width;
-  image->height = height;
-  image->encoding = encoding;
-  image->is_bigendian = 0;
-  image->step = width * bytes_per_pixel;
-  image->data.resize(static_cast<std::size_t>(image->step) * height);
-  return image;
-}
-
-cv::Mat wrap(sensor_msgs::Image& image, int type) {
-  return cv::Mat(image.height, image.width, type, image.data.data(), image.step);
-}
-
-geometry_msgs::TransformStamped transform(const Eigen::Isometry3d& pose, const std::string& parent,
-                                          const std::string& child, const ros::Time& stamp) {
-  geometry_msgs::TransformStamped t;
-  t.header.stamp = stamp;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  const geometry_msgs::Pose p = poseToMsg(pose);
-  t.transform.translation.x = p.position.x;
-  t.transform.translation.y = p.position.y;
-  t.transform.translation.z = p.position.z;
-  t.transform.rotation = p.orientation;
-  return t;
-}
-
-}  // namespace
 
 class SimulatorNodelet : public nodelet::Nodelet {
  private:
@@ -72,7 +35,6 @@ class SimulatorNodelet : public nodelet::Nodelet {
   void publishFrame(const ros::Time& stamp);
   void publishGroundTruth(const ros::Time& stamp, std::uint32_t id, const sim::StepOutcome* outcome);
   void publishMarkers(const ros::Time& stamp);
-  sensor_msgs::CameraInfoPtr cameraInfo(const std_msgs::Header& header, bool right) const;
 
   // Subscriptions
   ros::Subscriber command_sub_;
@@ -134,8 +96,8 @@ void SimulatorNodelet::onInit() {
   const sim::StereoRig& rig = sim_->rig();
   const ros::Time now = ros::Time::now();
   Eigen::Isometry3d right_in_left = rig.left.world_from_optical.inverse() * rig.right.world_from_optical;
-  static_tf_->sendTransform({transform(rig.left.world_from_optical, world_frame_, left_frame_, now),
-                             transform(right_in_left, left_frame_, right_frame_, now)});
+  static_tf_->sendTransform({toTransform(rig.left.world_from_optical, world_frame_, left_frame_, now),
+                             toTransform(right_in_left, left_frame_, right_frame_, now)});
 
   command_sub_ = nh.subscribe("arm/command", 20, &SimulatorNodelet::onCommand, this);
   set_obstacles_srv_ = nh.advertiseService("sim/set_obstacles", &SimulatorNodelet::onSetObstacles, this);
@@ -153,37 +115,12 @@ void SimulatorNodelet::onInit() {
                sim_->q()[0], sim_->q()[1]);
 }
 
-sensor_msgs::CameraInfoPtr SimulatorNodelet::cameraInfo(const std_msgs::Header& header, bool right) const {
-  const sim::PinholeCamera& c = sim_->rig().left;
-  sensor_msgs::CameraInfoPtr info = boost::make_shared<sensor_msgs::CameraInfo>();
-  info->header = header;
-  info->width = c.width;
-  info->height = c.height;
-  info->distortion_model = "plumb_bob";
-  info->D.assign(5, 0.0);
-  info->K = {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1};
-  info->R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  // The ROS stereo convention: the right projection carries Tx = -fx * baseline.
-  info->P = {c.fx, 0, c.cx, right ? -c.fx * sim_->rig().baseline : 0.0, 0, c.fy, c.cy, 0, 0, 0, 1, 0};
-  return info;
-}
-
 void SimulatorNodelet::publishFrame(const ros::Time& stamp) {
-  const int w = sim_->rig().left.width, h = sim_->rig().left.height;
   std_msgs::Header header;
   header.stamp = stamp;
   header.frame_id = left_frame_;
-  sensor_msgs::ImagePtr left = makeImage(header, w, h, sensor_msgs::image_encodings::RGB8, 3);
-  sensor_msgs::ImagePtr right = makeImage(header, w, h, sensor_msgs::image_encodings::RGB8, 3);
-  sensor_msgs::ImagePtr depth = makeImage(header, w, h, sensor_msgs::image_encodings::TYPE_32FC1, 4);
-  sensor_msgs::ImagePtr labels = makeImage(header, w, h, sensor_msgs::image_encodings::MONO8, 1);
-  // Render straight into the message buffers.
-  sim::StereoFrame frame;
-  frame.left_rgb = wrap(*left, CV_8UC3);
-  frame.right_rgb = wrap(*right, CV_8UC3);
-  frame.depth = wrap(*depth, CV_32FC1);
-  frame.labels = wrap(*labels, CV_8UC1);
-  sim_->render(frame);
+  const RenderedFrame f = renderToMessages(*sim_, header);
+  sensor_msgs::ImagePtr left = f.left, right = f.right, depth = f.depth, labels = f.labels;
 
   const sim::JointVector& q = sim_->q();
   sensor_msgs::JointStatePtr joints = boost::make_shared<sensor_msgs::JointState>();
@@ -192,14 +129,14 @@ void SimulatorNodelet::publishFrame(const ros::Time& stamp) {
   joints->position = {q[0], q[1]};
 
   const sim::ArmPoses poses = sim_->poses();
-  tf_->sendTransform({transform(poses.link1, world_frame_, "link1", stamp),
-                      transform(poses.link1.inverse() * poses.link2, "link1", "link2", stamp),
-                      transform(poses.link2.inverse() * poses.tool, "link2", "tool", stamp)});
+  tf_->sendTransform({toTransform(poses.link1, world_frame_, "link1", stamp),
+                      toTransform(poses.link1.inverse() * poses.link2, "link1", "link2", stamp),
+                      toTransform(poses.link2.inverse() * poses.tool, "link2", "tool", stamp)});
 
   left_image_pub_.publish(sensor_msgs::ImageConstPtr(left));
   right_image_pub_.publish(sensor_msgs::ImageConstPtr(right));
-  left_info_pub_.publish(sensor_msgs::CameraInfoConstPtr(cameraInfo(header, false)));
-  right_info_pub_.publish(sensor_msgs::CameraInfoConstPtr(cameraInfo(header, true)));
+  left_info_pub_.publish(sensor_msgs::CameraInfoConstPtr(toCameraInfo(sim_->rig(), header, false)));
+  right_info_pub_.publish(sensor_msgs::CameraInfoConstPtr(toCameraInfo(sim_->rig(), header, true)));
   depth_pub_.publish(sensor_msgs::ImageConstPtr(depth));
   if (publish_ground_truth_) labels_pub_.publish(sensor_msgs::ImageConstPtr(labels));
   joint_state_pub_.publish(sensor_msgs::JointStateConstPtr(joints));
@@ -216,91 +153,29 @@ void SimulatorNodelet::publishFrame(const ros::Time& stamp) {
 
 void SimulatorNodelet::publishGroundTruth(const ros::Time& stamp, std::uint32_t id, const sim::StepOutcome* outcome) {
   if (!publish_ground_truth_) return;
-  GroundTruthStatePtr s = boost::make_shared<GroundTruthState>();
-  s->header.stamp = stamp;
-  s->header.frame_id = world_frame_;
-  s->id = id;
-  if (outcome && outcome->blocked) {
-    s->blocked = true;
-    s->stopped_at_contact = outcome->stopped_at_contact;
-    s->contact_point.x = outcome->contact.point.x();
-    s->contact_point.y = outcome->contact.point.y();
-    s->contact_point.z = outcome->contact.point.z();
-    s->contact_link = outcome->contact.link == 0 ? "link1" : "link2";
-    s->contact_obstacle = sim_->obstacles()[outcome->contact.obstacle].name;
-  }
-  s->q = {sim_->q()[0], sim_->q()[1]};
-  const sim::ArmPoses poses = sim_->poses();
-  s->link1_pose = poseToMsg(poses.link1);
-  s->link2_pose = poseToMsg(poses.link2);
-  s->tool_pose = poseToMsg(poses.tool);
-  s->left_camera_pose = poseToMsg(sim_->rig().left.world_from_optical);
-  s->right_camera_pose = poseToMsg(sim_->rig().right.world_from_optical);
-  truth_pub_.publish(GroundTruthStateConstPtr(s));
+  std_msgs::Header header;
+  header.stamp = stamp;
+  header.frame_id = world_frame_;
+  truth_pub_.publish(GroundTruthStateConstPtr(toGroundTruth(*sim_, header, id, outcome)));
 }
 
 void SimulatorNodelet::publishMarkers(const ros::Time& stamp) {
-  visualization_msgs::MarkerArrayPtr array = boost::make_shared<visualization_msgs::MarkerArray>();
-  visualization_msgs::Marker clear;
-  clear.action = visualization_msgs::Marker::DELETEALL;
-  array->markers.push_back(clear);
-  auto cube = [&](const std::string& ns, int id, const Eigen::Isometry3d& pose, const Eigen::Vector3d& size,
-                  float r, float g, float b) {
-    visualization_msgs::Marker m;
-    m.header.stamp = stamp;
-    m.header.frame_id = world_frame_;
-    m.ns = ns;
-    m.id = id;
-    m.type = visualization_msgs::Marker::CUBE;
-    m.action = visualization_msgs::Marker::ADD;
-    m.pose = poseToMsg(pose);
-    m.scale.x = size.x();
-    m.scale.y = size.y();
-    m.scale.z = size.z();
-    m.color.r = r;
-    m.color.g = g;
-    m.color.b = b;
-    m.color.a = 0.9f;
-    array->markers.push_back(m);
-  };
-  const sim::ArmKinematics kinematics(sim_->config().arm);
-  for (int i = 0; i < 2; ++i) {
-    cube("links", i, kinematics.linkBoxPose(sim_->q(), i), kinematics.linkBoxSize(i), 0.2f, 0.4f + 0.3f * i, 0.9f);
-  }
-  const std::vector<sim::Box>& obstacles = sim_->obstacles();
-  for (std::size_t i = 0; i < obstacles.size(); ++i) {
-    cube("obstacles", static_cast<int>(i), obstacles[i].pose, obstacles[i].size, 0.9f, 0.3f, 0.2f);
-  }
-  markers_pub_.publish(visualization_msgs::MarkerArrayConstPtr(array));
+  markers_pub_.publish(visualization_msgs::MarkerArrayConstPtr(toSceneMarkers(*sim_, world_frame_, stamp)));
 }
 
 void SimulatorNodelet::onCommand(const MotorCommand::ConstPtr& command) {
   std::lock_guard<std::mutex> lock(mutex_);
-  sim::Command c;
-  c.q = command->q;
-  StepResultPtr result = boost::make_shared<StepResult>();
-  result->id = command->id;
-  sim::StepOutcome outcome;
-  if (command->mode != MotorCommand::RELATIVE && command->mode != MotorCommand::ABSOLUTE) {
-    outcome.q_before = outcome.q_after = sim_->q();
-    outcome.reason = "unknown mode " + std::to_string(command->mode) + " (0 RELATIVE, 1 ABSOLUTE)";
-  } else {
-    c.mode = command->mode == MotorCommand::RELATIVE ? sim::Command::Mode::kRelative : sim::Command::Mode::kAbsolute;
-    outcome = sim_->step(c);
-  }
+  const sim::StepOutcome outcome = stepFromMessage(*sim_, *command);
   if (!outcome.accepted) NODELET_WARN_THROTTLE(1.0, "command %u refused: %s", command->id, outcome.reason.c_str());
 
   const ros::Time stamp = ros::Time::now();
   publishFrame(stamp);
   publishGroundTruth(stamp, command->id, &outcome);
   publishMarkers(stamp);
-  result->header.stamp = stamp;
-  result->header.frame_id = left_frame_;
-  result->accepted = outcome.accepted;
-  result->reason = outcome.reason;
-  result->q_before = {outcome.q_before[0], outcome.q_before[1]};
-  result->q_after = {outcome.q_after[0], outcome.q_after[1]};
-  result->dq_commanded = {outcome.dq_commanded[0], outcome.dq_commanded[1]};
+  std_msgs::Header header;
+  header.stamp = stamp;
+  header.frame_id = left_frame_;
+  StepResultPtr result = toStepResult(command->id, header, outcome);
   step_pub_.publish(StepResultConstPtr(result));
 }
 

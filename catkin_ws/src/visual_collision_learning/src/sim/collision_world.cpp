@@ -1,6 +1,13 @@
 #include "visual_collision_learning/sim/collision_world.h"
 
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
+#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
+#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
 #include <btBulletCollisionCommon.h>
+
+#include <algorithm>
+#include <limits>
 
 #include <array>
 
@@ -103,6 +110,27 @@ Contact CollisionWorld::check(const JointVector& q) {
     }
   }
   return contact;
+}
+
+std::vector<double> CollisionWorld::distances(const JointVector& q) {
+  std::vector<double> out(bullet_->obstacles.size(), std::numeric_limits<double>::infinity());
+  for (int i = 0; i < 2; ++i) {
+    const btTransform link = toBullet(kinematics_.linkBoxPose(q, i));
+    for (std::size_t k = 0; k < bullet_->obstacles.size(); ++k) {
+      btVoronoiSimplexSolver simplex;
+      btGjkEpaPenetrationDepthSolver epa;
+      btGjkPairDetector gjk(bullet_->link_shapes[i].get(), bullet_->obstacle_shapes[k].get(), &simplex, &epa);
+      btGjkPairDetector::ClosestPointInput input;
+      input.m_transformA = link;
+      input.m_transformB = bullet_->obstacles[k]->getWorldTransform();
+      btPointCollector result;
+      gjk.getClosestPoints(input, result, nullptr);
+      // GJK runs on the shrunken cores and subtracts both margins: the distance of the boxes as built.
+      const double d = result.m_hasResult ? result.m_distance : std::numeric_limits<double>::quiet_NaN();
+      out[k] = std::min(out[k], d);
+    }
+  }
+  return out;
 }
 
 }  // namespace sim

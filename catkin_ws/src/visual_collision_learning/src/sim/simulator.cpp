@@ -123,9 +123,9 @@ StepOutcome Simulator::step(const Command& command) {
     if (config_.stop_at_contact) {
       out.stopped_at_contact = true;
       q_ = last_free;
-      notes.push_back("stopped at contact of link" + std::to_string(out.contact.link + 1) + " with " + name);
+      out.contact_note = "stopped at contact of link" + std::to_string(out.contact.link + 1) + " with " + name;
     } else {
-      notes.push_back("blocked: link" + std::to_string(out.contact.link + 1) + " would hit " + name);
+      out.contact_note = "blocked: link" + std::to_string(out.contact.link + 1) + " would hit " + name;
     }
   } else {
     q_ = last_free;

@@ -136,12 +136,21 @@ class SimulatorTopicsTest(unittest.TestCase):
         self.assertTrue(res.success, res.message)
         blocked = self.command([0.0, math.radians(30)])
         self.assertTrue(blocked.accepted, blocked.reason)
-        self.assertIn('blocked', blocked.reason)
+        # arm/step is what a real arm reports: the joints did not move; it names no obstacle and no link.
         self.assertEqual(list(blocked.q_after), list(blocked.q_before))
-        truth = self.rec.by_stamp[blocked.header.stamp.to_nsec()].get('ground_truth/state')
-        if truth is not None:
-            self.assertTrue(truth.blocked)
-            self.assertEqual(truth.contact_link, 'link2')
+        self.assertNotIn('link', blocked.reason)
+        self.assertNotIn('box_test', blocked.reason)
+        self.assertFalse(blocked.clamped)
+        # The contact itself is ground truth.
+        stamp = blocked.header.stamp.to_nsec()
+        with self.rec.cond:
+            self.assertTrue(self.rec.cond.wait_for(
+                lambda: 'ground_truth/state' in self.rec.by_stamp.get(stamp, {}), TIMEOUT),
+                'no ground_truth/state with the blocked step\'s stamp')
+            truth = self.rec.by_stamp[stamp]['ground_truth/state']
+        self.assertTrue(truth.blocked)
+        self.assertEqual(truth.contact_link, 'link2')
+        self.assertEqual(truth.contact_obstacle, 'box_test')
         res = self.set_obstacles([])
         self.assertTrue(res.success, res.message)
         moved = self.command([0.0, math.radians(30)])
@@ -170,6 +179,7 @@ class SimulatorTopicsTest(unittest.TestCase):
         step = self.command([math.radians(80), math.radians(100)], MotorCommand.ABSOLUTE)
         self.assertTrue(step.accepted)
         self.assertIn('clamped', step.reason)
+        self.assertTrue(step.clamped)
         self.assertAlmostEqual(step.q_after[0], 0.8726646, places=5)
 
     def test_images_cross_the_manager_without_copy(self):

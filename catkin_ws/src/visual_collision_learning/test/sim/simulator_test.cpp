@@ -253,7 +253,8 @@ TEST(Simulator, BlockedCommandLeavesThePostureExactlyUnchanged) {
   EXPECT_NEAR(out.dq_commanded[0], 0.3, 1e-12);
   // The first colliding sub-step is the 13th of 35 (see post()).
   EXPECT_EQ(out.substeps_checked, 13);
-  EXPECT_TRUE(contains(out.reason, "blocked: link1 would hit post")) << out.reason;
+  EXPECT_TRUE(contains(out.contact_note, "blocked: link1 would hit post")) << out.contact_note;
+  EXPECT_TRUE(out.reason.empty()) << out.reason;
 
   ASSERT_TRUE(out.contact.in_contact);
   EXPECT_EQ(out.contact.link, 0);
@@ -284,7 +285,8 @@ TEST(Simulator, ContactNamesTheObstacleThatWasHit) {
   EXPECT_TRUE(out.blocked);
   EXPECT_EQ(out.contact.link, 0);
   EXPECT_EQ(out.contact.obstacle, 1);
-  EXPECT_TRUE(contains(out.reason, "would hit post")) << out.reason;
+  EXPECT_TRUE(contains(out.contact_note, "would hit post")) << out.contact_note;
+  EXPECT_TRUE(out.reason.empty()) << out.reason;
 }
 
 TEST(Simulator, MovingAwayFromAnObstacleIsFree) {
@@ -305,7 +307,8 @@ TEST(Simulator, StopAtContactStopsAtTheLastFreeSubstep) {
   EXPECT_TRUE(out.accepted);
   EXPECT_TRUE(out.blocked);
   EXPECT_TRUE(out.stopped_at_contact);
-  EXPECT_TRUE(contains(out.reason, "stopped at contact of link1 with post")) << out.reason;
+  EXPECT_TRUE(contains(out.contact_note, "stopped at contact of link1 with post")) << out.contact_note;
+  EXPECT_TRUE(out.reason.empty()) << out.reason;
   EXPECT_EQ(out.contact.link, 0);
   EXPECT_EQ(out.contact.obstacle, 0);
   EXPECT_EQ(out.substeps_checked, 13);
@@ -361,7 +364,8 @@ TEST(Simulator, SecondLinkIsCheckedToo) {
   EXPECT_TRUE(out.blocked);
   EXPECT_EQ(out.contact.link, 1);
   EXPECT_EQ(out.contact.obstacle, 0);
-  EXPECT_TRUE(contains(out.reason, "link2 would hit elbow_post")) << out.reason;
+  EXPECT_TRUE(contains(out.contact_note, "link2 would hit elbow_post")) << out.contact_note;
+  EXPECT_TRUE(out.reason.empty()) << out.reason;
   EXPECT_EQ(sim.q(), kStart);
 }
 

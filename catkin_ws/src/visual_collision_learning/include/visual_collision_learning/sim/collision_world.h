@@ -35,6 +35,11 @@ class CollisionWorld {
   /// Places the links at posture q and reports the first link-obstacle contact (penetration > 0).
   Contact check(const JointVector& q);
 
+  /// Smallest distance [m] between the arm (either link) and each obstacle at posture q, in obstacle
+  /// order: Bullet's GJK between the boxes (margins excluded), negative when they penetrate (EPA depth).
+  /// Ground truth for the evaluator: "an image shows a collision" when it is at most a contact distance.
+  std::vector<double> distances(const JointVector& q);
+
  private:
   struct Bullet;
   const ArmKinematics& kinematics_;

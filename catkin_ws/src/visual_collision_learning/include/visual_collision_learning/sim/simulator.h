@@ -26,7 +26,8 @@ struct Command {
 /// What one command did.
 struct StepOutcome {
   bool accepted = false;    ///< false: refused (NaN, wrong size, ...), nothing moved
-  std::string reason;       ///< why refused, or notes: clamped, blocked, stopped at contact
+  std::string reason;       ///< why refused, or what was clamped: what a real arm's driver can say (arm/step)
+  std::string contact_note; ///< ground truth: which link hit which obstacle, stopped or blocked; empty if free
   JointVector q_before = JointVector::Zero();
   JointVector q_after = JointVector::Zero();
   JointVector dq_commanded = JointVector::Zero();  ///< after clamping the target to the limits
@@ -73,6 +74,8 @@ class Simulator {
   const StereoRig& rig() const { return rig_; }
   const SceneConfig& config() const { return config_; }
   const std::vector<Box>& obstacles() const { return collision_->obstacles(); }
+  /// Least distance [m] between the arm and each obstacle at the current posture (CollisionWorld::distances).
+  std::vector<double> obstacleDistances() const { return collision_->distances(q_); }
   std::uint64_t framesRendered() const { return frames_rendered_; }
 
  private:
