@@ -56,4 +56,57 @@ jacobian::JacobianGrid fromMessage(const JacobianGrid& msg) {
   return grid;
 }
 
+void toMessage(const jacobian::JacobianPredictionRecord& prediction, JacobianPrediction& msg) {
+  msg.q = {prediction.q[0], prediction.q[1]};
+  msg.dq = {prediction.dq[0], prediction.dq[1]};
+  msg.dx_observed = {prediction.dx_observed[0], prediction.dx_observed[1]};
+  msg.dx_batch = {prediction.dx_batch[0], prediction.dx_batch[1]};
+  msg.dx_online = {prediction.dx_online[0], prediction.dx_online[1]};
+  msg.assigned = prediction.assigned;
+}
+
+jacobian::JacobianPredictionRecord fromMessage(const JacobianPrediction& msg) {
+  jacobian::JacobianPredictionRecord prediction;
+  prediction.q = Eigen::Vector2d(msg.q[0], msg.q[1]);
+  prediction.dq = Eigen::Vector2d(msg.dq[0], msg.dq[1]);
+  prediction.dx_observed = Eigen::Vector2d(msg.dx_observed[0], msg.dx_observed[1]);
+  prediction.dx_batch = Eigen::Vector2d(msg.dx_batch[0], msg.dx_batch[1]);
+  prediction.dx_online = Eigen::Vector2d(msg.dx_online[0], msg.dx_online[1]);
+  prediction.assigned = msg.assigned;
+  return prediction;
+}
+
+void toMessage(const std::vector<jacobian::JacobianArrow>& arrows, const sensor_msgs::CameraInfo& info,
+               const ros::Time& stamp, visualization_msgs::MarkerArray& msg) {
+  const double fx = info.K[0], fy = info.K[4], cx = info.K[2], cy = info.K[5];
+  auto onPlane = [&](const Eigen::Vector2d& px) {
+    geometry_msgs::Point p;
+    p.x = (px.x() - cx) / fx;
+    p.y = (px.y() - cy) / fy;
+    p.z = 1.0;
+    return p;
+  };
+  msg.markers.clear();
+  for (const jacobian::JacobianArrow& arrow : arrows) {
+    const bool q1 = arrow.joint == 0;
+    visualization_msgs::Marker m;
+    m.header.frame_id = info.header.frame_id;
+    m.header.stamp = stamp;
+    m.ns = q1 ? "jacobian_q1" : "jacobian_q2";
+    m.id = arrow.cell;
+    m.type = visualization_msgs::Marker::ARROW;
+    m.action = visualization_msgs::Marker::ADD;
+    m.pose.orientation.w = 1.0;
+    m.points = {onPlane(arrow.from_px), onPlane(arrow.to_px)};
+    m.scale.x = 0.003;
+    m.scale.y = 0.006;
+    m.scale.z = 0.006;
+    m.color.r = q1 ? 1.0f : 0.1f;
+    m.color.g = q1 ? 0.2f : 0.9f;
+    m.color.b = 0.1f;
+    m.color.a = 1.0f;
+    msg.markers.push_back(m);
+  }
+}
+
 }  // namespace visual_collision_learning

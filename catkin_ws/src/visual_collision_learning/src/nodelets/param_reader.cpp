@@ -79,6 +79,20 @@ void ParamReader::get(const std::string& key, std::vector<double>& out) {
   for (int i = 0; i < v.size(); ++i) out.push_back(toDouble(v[i], fullName(key) + "[" + std::to_string(i) + "]"));
 }
 
+void ParamReader::get(const std::string& key, std::vector<std::string>& out) {
+  read_.insert(key);
+  if (!has(key)) return;
+  XmlRpc::XmlRpcValue& v = value_[key];
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeArray) throw ParamError(fullName(key) + ": must be a list of strings");
+  out.clear();
+  for (int i = 0; i < v.size(); ++i) {
+    if (v[i].getType() != XmlRpc::XmlRpcValue::TypeString) {
+      throw ParamError(fullName(key) + "[" + std::to_string(i) + "]: must be a string");
+    }
+    out.push_back(static_cast<std::string>(v[i]));
+  }
+}
+
 void ParamReader::get(const std::string& key, std::array<double, 2>& out) {
   std::vector<double> v(out.begin(), out.end());
   get(key, v);

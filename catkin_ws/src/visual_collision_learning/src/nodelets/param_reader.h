@@ -38,6 +38,7 @@ class ParamReader {
   void get(const std::string& key, std::array<double, 2>& out);
   void get(const std::string& key, Eigen::Vector3d& out);
   void get(const std::string& key, std::vector<double>& out);
+  void get(const std::string& key, std::vector<std::string>& out);
   ParamReader child(const std::string& key);
   std::vector<ParamReader> list(const std::string& key);
   /// Marks keys that another component reads (nodelet-level parameters), so they are not "unknown".

@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -57,7 +58,54 @@ void checkDescriptor(const cv::Mat& descriptor) {
 
 }  // namespace
 
-NoiseFeatureStore::NoiseFeatureStore() : descriptors_(0, kDescriptorSize, CV_32F) {}
+NoiseFeatureStore::NoiseFeatureStore(const NoiseStoreLimits& limits)
+    : limits_(limits), descriptors_(0, kDescriptorSize, CV_32F), rng_(limits.seed) {}
+
+void NoiseFeatureStore::setLimits(const NoiseStoreLimits& limits) {
+  limits_ = limits;
+  rng_.seed(limits.seed);
+  cells_.clear();
+  for (std::size_t e = 0; e < keypoints_.size(); ++e) index(e);
+}
+
+std::int64_t NoiseFeatureStore::cellOf(float x, float y) const {
+  const double c = limits_.dedup_px > 0 ? limits_.dedup_px : 1.0;
+  const auto cx = static_cast<std::int64_t>(std::floor(x / c)), cy = static_cast<std::int64_t>(std::floor(y / c));
+  return cx * 1000003 + cy;
+}
+
+void NoiseFeatureStore::index(std::size_t entry) {
+  if (limits_.dedup_px > 0) cells_[cellOf(keypoints_[entry].x, keypoints_[entry].y)].push_back(entry);
+}
+
+void NoiseFeatureStore::unindex(std::size_t entry) {
+  if (limits_.dedup_px <= 0) return;
+  auto it = cells_.find(cellOf(keypoints_[entry].x, keypoints_[entry].y));
+  if (it == cells_.end()) return;
+  std::vector<std::size_t>& v = it->second;
+  v.erase(std::remove(v.begin(), v.end(), entry), v.end());
+}
+
+bool NoiseFeatureStore::isDuplicate(const Keypoint& k, const float* d) const {
+  if (limits_.dedup_px <= 0) return false;
+  const double c = limits_.dedup_px;
+  const auto cx = static_cast<std::int64_t>(std::floor(k.x / c)), cy = static_cast<std::int64_t>(std::floor(k.y / c));
+  const double r2 = c * c, t2 = limits_.dedup_distance * limits_.dedup_distance;
+  for (std::int64_t dx = -1; dx <= 1; ++dx) {
+    for (std::int64_t dy = -1; dy <= 1; ++dy) {
+      auto it = cells_.find((cx + dx) * 1000003 + (cy + dy));
+      if (it == cells_.end()) continue;
+      for (std::size_t e : it->second) {
+        const Keypoint& o = keypoints_[e];
+        const double px = o.x - k.x, py = o.y - k.y;
+        if (px * px + py * py <= r2 && cv::hal::normL2Sqr_(d, descriptors_.ptr<float>(static_cast<int>(e)), kDescriptorSize) < t2) {
+          return true;
+        }
+      }
+    }
+  }
+  return false;
+}
 
 void NoiseFeatureStore::add(const FeatureSet& features, const std::vector<int>& indices) {
   const std::string bad = features.validationError();
@@ -70,14 +118,36 @@ void NoiseFeatureStore::add(const FeatureSet& features, const std::vector<int>& 
     }
   }
   for (int i : indices) {
-    keypoints_.push_back(features.keypoints[i]);
-    descriptors_.push_back(features.descriptors.row(i));
+    ++offered_;
+    const Keypoint& k = features.keypoints[i];
+    const float* d = features.descriptors.ptr<float>(i);
+    if (isDuplicate(k, d)) {
+      ++duplicates_;
+      continue;
+    }
+    ++candidates_;
+    if (limits_.max_entries == 0 || keypoints_.size() < limits_.max_entries) {
+      keypoints_.push_back(k);
+      descriptors_.push_back(features.descriptors.row(i));
+      index(keypoints_.size() - 1);
+      continue;
+    }
+    // Reservoir sampling: the candidate replaces a random entry with probability max_entries / candidates.
+    const std::size_t j = static_cast<std::size_t>(rng_() % candidates_);
+    if (j >= limits_.max_entries) continue;
+    unindex(j);
+    keypoints_[j] = k;
+    features.descriptors.row(i).copyTo(descriptors_.row(static_cast<int>(j)));
+    index(j);
   }
 }
 
 void NoiseFeatureStore::clear() {
   keypoints_.clear();
   descriptors_ = cv::Mat(0, kDescriptorSize, CV_32F);
+  cells_.clear();
+  rng_.seed(limits_.seed);
+  offered_ = duplicates_ = candidates_ = 0;
 }
 
 double NoiseFeatureStore::nearestDistance(const cv::Mat& descriptor) const {
@@ -182,6 +252,7 @@ NoiseFeatureStore NoiseFeatureStore::load(const std::string& path) {
     float* d = store.descriptors_.ptr<float>(static_cast<int>(i));
     for (int c = 0; c < kDescriptorSize; ++c) d[c] = get<float>(bytes, offset);
   }
+  store.setLimits(store.limits_);  // indexes what was read
   return store;
 }
 

@@ -272,3 +272,70 @@ TEST_F(NoiseFeatureStoreFile, GarbageAndEditedFilesAreRefusedAndLeftAlone) {
   writeBytes(path_, edited);
   expectRefused("more than the file holds");
 }
+
+namespace {
+
+/// n keypoints at (x0 + k * step, 50), descriptor k one-hot on dimension k % 128 (scaled to 200).
+vision::FeatureSet makeRow(int n, float x0, float step, int dim_offset = 0) {
+  vision::FeatureSet f;
+  f.descriptors = cv::Mat::zeros(n, 128, CV_32F);
+  for (int k = 0; k < n; ++k) {
+    vision::Keypoint kp;
+    kp.x = x0 + k * step;
+    kp.y = 50.0f;
+    kp.size = 4.0f;
+    f.keypoints.push_back(kp);
+    f.descriptors.at<float>(k, (k + dim_offset) % 128) = 200.0f;
+  }
+  return f;
+}
+
+std::vector<int> all(int n) {
+  std::vector<int> v(n);
+  for (int k = 0; k < n; ++k) v[k] = k;
+  return v;
+}
+
+}  // namespace
+
+TEST(NoiseFeatureStoreLimits, TheSameFeatureAtTheSamePlaceIsKeptOnce) {
+  vision::NoiseStoreLimits limits;
+  limits.dedup_px = 2.0;
+  limits.dedup_distance = 50.0;
+  vision::NoiseFeatureStore store(limits);
+  const auto row = makeRow(10, 10.0f, 20.0f);
+  store.add(row, all(10));
+  store.add(row, all(10));  // seen again: all duplicates
+  EXPECT_EQ(store.size(), 10u);
+  EXPECT_EQ(store.offered(), 20u);
+  EXPECT_EQ(store.duplicates(), 10u);
+  // The same descriptors 5 px away, or other descriptors at the same places, are new.
+  store.add(makeRow(10, 15.0f, 20.0f), all(10));
+  store.add(makeRow(10, 10.0f, 20.0f, 1), all(10));
+  EXPECT_EQ(store.size(), 30u);
+}
+
+TEST(NoiseFeatureStoreLimits, TheCapKeepsASeededUniformSample) {
+  vision::NoiseStoreLimits limits;
+  limits.max_entries = 100;
+  vision::NoiseFeatureStore a(limits), b(limits);
+  for (int r = 0; r < 10; ++r) {
+    a.add(makeRow(100, 0.0f, 1.0f, r), all(100));
+    b.add(makeRow(100, 0.0f, 1.0f, r), all(100));
+  }
+  ASSERT_EQ(a.size(), 100u);
+  EXPECT_EQ(a.offered(), 1000u);
+  // Same seed, same entries; and the sample is spread over all ten rows offered, not the first or the last.
+  int later_half = 0;
+  for (std::size_t e = 0; e < a.size(); ++e) {
+    const int row = static_cast<int>(e);
+    EXPECT_EQ(cv::norm(a.descriptors().row(row), b.descriptors().row(row)), 0.0);
+    EXPECT_EQ(a.keypoints()[e].x, b.keypoints()[e].x);
+    cv::Point hot;
+    cv::minMaxLoc(a.descriptors().row(row), nullptr, nullptr, nullptr, &hot);
+    const int r = (hot.x - static_cast<int>(a.keypoints()[e].x) + 128) % 128;  // the row it was offered in
+    later_half += r >= 5;
+  }
+  EXPECT_GT(later_half, 25);  // a uniform sample puts ~50 of the 100 in rows 5..9
+  EXPECT_LT(later_half, 75);
+}

@@ -5,6 +5,9 @@
 #include <opencv2/core.hpp>
 
 #include <cstddef>
+#include <cstdint>
+#include <random>
+#include <unordered_map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -23,6 +26,20 @@ class NoiseStoreFileError : public std::runtime_error {
   std::string path_;
 };
 
+/// What a NoiseFeatureStore keeps. Unbounded, one run kept every unmatched keypoint of every probe (95 MB): the
+/// same unstable background keypoint, seen again and again at the same place, and more entries than the
+/// filter needs.
+struct NoiseStoreLimits {
+  /// A feature is a duplicate of a stored one (and not added) when it lies within dedup_px [px] of it in the
+  /// image and its descriptor within dedup_distance (descriptor units). dedup_px <= 0 (the default) disables it.
+  double dedup_px = 0.0;
+  double dedup_distance = 150.0;
+  /// At most this many entries (0: unbounded). Beyond it, reservoir sampling (seeded, so the same run keeps the
+  /// same entries) keeps a uniform sample of every non-duplicate feature offered, not just the first or last.
+  std::size_t max_entries = 0;
+  std::uint32_t seed = 1;
+};
+
 /// The descriptors (and keypoints) of features that failed to match during body detection, the red
 /// circles of the paper's Fig. 2 (§3.3): later, features that emerge at a collision are compared with
 /// these and discarded as noise when close to one.
@@ -33,12 +50,17 @@ class NoiseStoreFileError : public std::runtime_error {
 ///   uint64 FNV-1a checksum of all preceding bytes.
 class NoiseFeatureStore {
  public:
-  NoiseFeatureStore();
+  explicit NoiseFeatureStore(const NoiseStoreLimits& limits = NoiseStoreLimits());
 
-  /// Appends features[indices[k]] for every k. Throws std::invalid_argument (adding nothing) when the
-  /// set is malformed or an index is out of range.
+  /// Offers features[indices[k]] for every k, under the limits (duplicates skipped, the cap kept by reservoir
+  /// sampling). Throws std::invalid_argument (adding nothing) when the set is malformed or an index is out of range.
   void add(const FeatureSet& features, const std::vector<int>& indices);
   void clear();
+  /// Applies new limits to what comes next (entries already stored stay).
+  void setLimits(const NoiseStoreLimits& limits);
+  const NoiseStoreLimits& limits() const { return limits_; }
+  std::size_t offered() const { return offered_; }      ///< features offered to add() since construction or clear()
+  std::size_t duplicates() const { return duplicates_; }  ///< of those, skipped as duplicates
 
   std::size_t size() const { return keypoints_.size(); }
   bool empty() const { return keypoints_.empty(); }
@@ -59,8 +81,17 @@ class NoiseFeatureStore {
   static NoiseFeatureStore load(const std::string& path);
 
  private:
+  bool isDuplicate(const Keypoint& k, const float* descriptor) const;
+  std::int64_t cellOf(float x, float y) const;
+  void index(std::size_t entry);
+  void unindex(std::size_t entry);
+
+  NoiseStoreLimits limits_;
   std::vector<Keypoint> keypoints_;
   cv::Mat descriptors_;
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> cells_;  // entries by image cell of dedup_px
+  std::mt19937 rng_;
+  std::size_t offered_ = 0, duplicates_ = 0, candidates_ = 0;
 };
 
 }  // namespace vision
