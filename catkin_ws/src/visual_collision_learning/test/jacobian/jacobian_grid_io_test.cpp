@@ -8,15 +8,19 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <string>
 
+#include "../support/model_file_test_support.h"
+
 namespace jac = visual_collision_learning::jacobian;
+namespace support = visual_collision_learning::test_support;
 namespace fs = std::filesystem;
 
 namespace {
+
+using support::readAll;
+using support::replaceOnce;
 
 std::uint64_t bits(double v) {
   std::uint64_t b;
@@ -55,52 +59,17 @@ jac::JacobianGrid awkwardGrid() {
   return grid;
 }
 
-std::string readAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-void writeAll(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << bytes;
-}
-
-class JacobianGridIo : public ::testing::Test {
+class JacobianGridIo : public support::TemporaryFileTest {
  protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/jacobian_grid_io_test.XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-    path_ = (dir_ / "grid.yaml").string();
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  JacobianGridIo() : TemporaryFileTest("jacobian_grid_io_test", "grid.yaml") {}
 
   /// Writes `bytes` to the file, checks that loading it throws a JacobianGridFileError whose message names the file
   /// and contains `expected`, and that the file is still byte for byte what was written.
   void expectRefused(const std::string& bytes, const std::string& expected) {
-    writeAll(path_, bytes);
-    try {
-      jac::loadJacobianGrid(path_);
-      ADD_FAILURE() << "loaded a file that should be refused with \"" << expected << "\"";
-    } catch (const jac::JacobianGridFileError& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find(path_), std::string::npos) << what;
-      EXPECT_NE(what.find(expected), std::string::npos) << what;
-      EXPECT_EQ(e.path(), path_);
-    }
-    EXPECT_EQ(readAll(path_), bytes) << "the loader modified the file";
+    support::expectRefusedAndUnchanged<jac::JacobianGridFileError>(path_, bytes, expected, path_,
+                                                                   [&] { jac::loadJacobianGrid(path_); });
   }
-
-  fs::path dir_;
-  std::string path_;
 };
-
-std::string replaceOnce(std::string s, const std::string& from, const std::string& to) {
-  const std::size_t at = s.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) s.replace(at, from.size(), to);
-  return s;
-}
 
 }  // namespace
 
