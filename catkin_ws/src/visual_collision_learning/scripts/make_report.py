@@ -14,13 +14,16 @@ import rospy  # noqa: E402
 from sensor_msgs.msg import Image  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 
-from visual_collision_learning.msg import BodyObservation  # noqa: E402
+from visual_collision_learning.msg import BodyObservation, CollisionState  # noqa: E402
 
 # The paper's results (Sec. 4.2 and Table 2).
 PAPER = {
     'body_extraction': {'poses': 116, 'around_link_rate': 1.0, 'on_link_rate': 0.905},
     'sift_matching': {'avg_features': 30.0, 'success_rate': 0.487, 'no_match_rate': 0.340, 'wrong_match_rate': 0.173},
+    # Table 1: 294 images, 21 with collision; recognised 15 / 21 and 4 false alarms of 273.
+    'collision_detection': {'images': 294, 'collision_images': 21, 'tp': 15, 'fn': 6, 'fp': 4, 'tn': 269},
 }
+COLLISION_TARGETS = {'tpr': 0.95, 'fpr': 0.01}
 DEBUG_FIGURES = 3
 
 
@@ -74,17 +77,97 @@ def matching_table(m):
     return rows
 
 
+def collision_tables(m):
+    """Table 1 of the paper in its layout, at the learning place (A) and at the moved place (B), per recogniser."""
+    rows = []
+    p = PAPER['collision_detection']
+    for key, title in [('collision_detection', 'place A, where collision was learned'),
+                       ('collision_detection_moved', 'place B, 0.2 m away, never seen while learning')]:
+        c = m.get(key)
+        if not c:
+            continue
+        default = c['recognizer']
+        cols = [default] + [k for k in c.get('by_recognizer', {}) if k != default]
+        rows += ['**Collision detection (Table 1), %s**: %d images, %d with the arm within %.0f mm of the box%s.' %
+                 (title, c['images'], c['collision_images'], 1000 * c['contact_distance_m'],
+                  '; %d without a verdict (counted as no collision)' % c['missing'] if c.get('missing') else ''), '']
+        head = '| recognised as | paper: collision | paper: no collision | ' + ' | '.join(
+            'ours, %s%s: collision | no collision' % (r, ' (default)' if r == default else '') for r in cols) + ' |'
+        rows += [head, '|' + '---|' * (3 + 2 * len(cols))]
+
+        def cell(part, whole):
+            return '%d / %d [%s]' % (part, whole, pct(part / whole) if whole else '—')
+        free_p = p['fp'] + p['tn']
+        line_c = '| collision | %s | %s | ' % (cell(p['tp'], p['collision_images']), cell(p['fp'], free_p))
+        line_n = '| no collision | %s | %s | ' % (cell(p['fn'], p['collision_images']), cell(p['tn'], free_p))
+        for r in cols:
+            t = c['by_recognizer'][r]
+            free = t['fp'] + t['tn']
+            line_c += '%s | %s | ' % (cell(t['tp'], t['collision_images']), cell(t['fp'], free))
+            line_n += '%s | %s | ' % (cell(t['fn'], t['collision_images']), cell(t['tn'], free))
+        rows += [line_c.rstrip(' '), line_n.rstrip(' '), '']
+        d = c['by_recognizer'][default]
+        rows += ['Targets (default recogniser): recognised in ≥ %s of the collision images: %s (%s); false alarms ≤ %s: %s (%s).' %
+                 (pct(COLLISION_TARGETS['tpr']), pct(d.get('tpr')), target_met_at_least(d.get('tpr'), COLLISION_TARGETS['tpr']),
+                  pct(COLLISION_TARGETS['fpr']), pct(d.get('fpr')), target_met(d.get('fpr'), COLLISION_TARGETS['fpr'])), '']
+    return rows
+
+
+def target_met_at_least(value, limit):
+    if value is None:
+        return 'not measured'
+    return 'met' if value >= limit else '**missed**'
+
+
+def target_met(value, limit):
+    """Whether a Jacobian error meets its target (an upper limit)."""
+    if value is None:
+        return 'not measured'
+    return 'met' if value <= limit else '**missed**'
+
+
+NO_TARGET = 'reported, no target yet'
+
+
 def jacobian_table(m):
     j = m.get('jacobian')
     if not j:
         return []
-    rows = ['| image-Jacobian grid (Sec. 3.2) | paper | target | ours, batch | ours, batch + Broyden |', '|---|---|---|---|---|']
-    rows.append('| cells valid | 11 x 11 grid, no figure | all | %d / %d | |' % (j['valid_cells'], j['cells']))
-    rows.append('| median relative error vs the true Jacobian | — | ≤ 10 %% | %s | |' % pct(j.get('median_rel_error')))
-    rows.append('| 90th percentile relative error | — | ≤ 25 %% | %s | |' % pct(j.get('p90_rel_error')))
-    rows.append('| held-out prediction J(q) dq, median relative error (%d commands) | — | ≤ 15 %% | %s | %s |' %
-                (j.get('held_out', 0), pct(j.get('prediction_median_rel_error')),
-                 pct(j.get('online_prediction_median_rel_error'))))
+    # metrics.json before the held_out block: `held_out` was the estimator's own count, now `held_out_count`.
+    held = j.get('held_out') if isinstance(j.get('held_out'), dict) else {}
+    count = j.get('held_out_count', j.get('held_out') if not held else 0) or 0
+    seq, fixed = j.get('sequential') or {}, j.get('fixed_point') or {}
+    rows = ['| image-Jacobian grid (Sec. 3.2) | paper | target | ours, batch | ours, batch + Broyden | target met? |',
+            '|---|---|---|---|---|---|']
+    rows.append('| cells valid | 11 x 11 grid, no figure | all | %d / %d | | %s |' %
+                (j['valid_cells'], j['cells'], 'met' if j['valid_cells'] == j['cells'] else '**missed**'))
+    rows.append('| median relative error vs the true Jacobian | — | ≤ 10 %% | %s | | %s |' %
+                (pct(j.get('median_rel_error')), target_met(j.get('median_rel_error'), 0.10)))
+    rows.append('| 90th percentile relative error | — | ≤ 25 %% | %s | | %s |' %
+                (pct(j.get('p90_rel_error')), target_met(j.get('p90_rel_error'), 0.25)))
+    rows.append('| held-out prediction J(q) dq, median relative error, as the estimator saw it (%d commands) '
+                '| — | ≤ 15 %% | %s | %s | %s |' %
+                (count, pct(j.get('prediction_median_rel_error')), pct(j.get('online_prediction_median_rel_error')),
+                 target_met(j.get('prediction_median_rel_error'), 0.15)))
+    if held:
+        rows.append('| held-out commands used (body found, prediction made) / planned | — | | %d / %d | | %s |' %
+                    (held.get('used', 0), held.get('planned', 0), NO_TARGET))
+        rows.append('| held-out, median relative error of J(q) dq | — | ≤ 15 %% | %s | | %s |' %
+                    (pct(held.get('median_rel_error')), target_met(held.get('median_rel_error'), 0.15)))
+        rows.append('| held-out, 90th percentile relative error | — | — | %s | | %s |' %
+                    (pct(held.get('p90_rel_error')), NO_TARGET))
+        rows.append('| held-out, median absolute error | — | — | %s px | | %s |' %
+                    (num(held.get('median_abs_error_px')), NO_TARGET))
+    if seq:
+        rows.append('| sequential x(k-1) + J dq, median relative error (%d of %d commands) | — | — | %s | | %s |' %
+                    (seq.get('used', 0), seq.get('commands', 0), pct(seq.get('median_rel_error')), NO_TARGET))
+        rows.append('| sequential, 90th percentile relative error | — | — | %s | | %s |' %
+                    (pct(seq.get('p90_rel_error')), NO_TARGET))
+    if fixed:
+        rows.append('| fixed point (tool tip) vs the cell\'s J, median relative error | — | — | %s | | %s |' %
+                    (pct(fixed.get('median_rel_error')), NO_TARGET))
+        rows.append('| fixed point (tool tip), 90th percentile relative error | — | — | %s | | %s |' %
+                    (pct(fixed.get('p90_rel_error')), NO_TARGET))
     return rows
 
 
@@ -178,6 +261,24 @@ def main():
         plt.imsave(path, img)
         saved.append(os.path.basename(path))
 
+    collision_saved = []
+    memorised_stamps = set()  # the frames in which features were memorised: the paper's Figure 4
+
+    def on_state(msg):
+        if msg.memorised > 0:
+            memorised_stamps.add(msg.header.stamp.to_nsec())
+
+    def on_collision_debug(msg):
+        if len(collision_saved) >= DEBUG_FIGURES or msg.encoding != 'rgb8' or \
+                msg.header.stamp.to_nsec() not in memorised_stamps:
+            return
+        img = np.frombuffer(msg.data, np.uint8).reshape(msg.height, msg.width, 3)
+        path = os.path.join(figures, 'collision_features_%d.png' % len(collision_saved))
+        plt.imsave(path, img)
+        collision_saved.append(os.path.basename(path))
+
+    rospy.Subscriber('collision_state', CollisionState, on_state, queue_size=50)
+    rospy.Subscriber('collision_learner/debug_image', Image, on_collision_debug, queue_size=2, buff_size=2 ** 24)
     rospy.Subscriber('body', BodyObservation, on_body, queue_size=20)
     rospy.Subscriber('body_detector/debug_image', Image, on_debug, queue_size=2, buff_size=2 ** 24)
     rospy.Subscriber('evaluation/written', String, lambda m: written.set(), queue_size=1)
@@ -190,7 +291,7 @@ def main():
     lines = ['# visual_collision_learning: results', '',
              'Seed %d; phases: %s.%s' % (m.get('seed', 0), ', '.join(m.get('phases', [])),
                                          ' **The run was aborted: see the console.**' if m.get('aborted') else ''), '']
-    for table in (body_table(m), matching_table(m), jacobian_table(m), timing_table(m)):
+    for table in (body_table(m), matching_table(m), jacobian_table(m), collision_tables(m), timing_table(m)):
         if table:
             lines += table + ['']
     if bar_figure(m, os.path.join(figures, 'paper_vs_ours.png')):
@@ -199,6 +300,8 @@ def main():
         lines += ['![Jacobian error over the grid](figures/jacobian_error.png)', '']
     for name in saved:
         lines += ['![body detection: matched blue, unmatched red, body cluster outlined](figures/%s)' % name]
+    for name in collision_saved:
+        lines += ['![collision: emerged red, dropped as noise grey, memorised yellow, recognised magenta](figures/%s)' % name]
     text = '\n'.join(lines) + '\n'
     with open(os.path.join(results_dir, 'report.md.tmp'), 'w') as f:
         f.write(text)

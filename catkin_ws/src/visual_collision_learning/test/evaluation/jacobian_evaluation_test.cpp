@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <utility>
+
 namespace vcl = visual_collision_learning;
 
 namespace {
@@ -56,4 +59,57 @@ TEST(RelativeError, IsTheFrobeniusRatio) {
   Eigen::Matrix2d e = t;
   e(0, 0) += 0.5;
   EXPECT_DOUBLE_EQ(vcl::evaluation::relativeError(e, t), 0.5 / 5.0);
+}
+
+namespace {
+
+/// The default scene's 640 x 480 view, all background except `label` at the pixel nearest to `px`; depth `z`.
+std::pair<cv::Mat, cv::Mat> viewWith(const Eigen::Vector2d& px, int label, float z) {
+  cv::Mat labels(480, 640, CV_8UC1, cv::Scalar(0));
+  labels.at<std::uint8_t>(static_cast<int>(std::lround(px.y())), static_cast<int>(std::lround(px.x()))) =
+      static_cast<std::uint8_t>(label);
+  return {labels, cv::Mat(480, 640, CV_32FC1, cv::Scalar(z))};
+}
+
+}  // namespace
+
+TEST(TrueJacobianSample, FollowsTheSurfacePointUnderTheBody) {
+  const vcl::sim::SceneConfig scene;
+  const vcl::sim::ArmKinematics k(scene.arm);
+  const vcl::sim::PinholeCamera cam = vcl::sim::makeStereoRig(scene.camera).left;
+  // After q = (0.1, 0), the body lies on link 1's top face (z = 0.015 m, 0.835 m from the camera) at world
+  // (0.2, 0, 0.015). Carried back to q = 0 the point sits at 0.2 (cos 0.1, -sin 0.1): joint 1 moves it
+  // perpendicular to its radius at 0.2 m/rad, i.e. by 0.2 (sin 0.1, cos 0.1) in world; seen from straight above
+  // (u along +x, v along -y, 600 px at 0.835 m) that is J = 600 / 0.835 * 0.2 [(sin 0.1, 0), (-cos 0.1, 0)].
+  const Eigen::Vector2d px = cam.project(Eigen::Vector3d(0.2, 0.0, 0.015)).head<2>();
+  const auto [labels, depth] = viewWith(px, 1, 0.835f);
+  const auto s = vcl::evaluation::trueJacobianSample(k, cam, labels, depth, px, Eigen::Vector2d(0, 0),
+                                                     Eigen::Vector2d(0.1, 0));
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(s->q, Eigen::Vector2d(0, 0));
+  EXPECT_NEAR(s->dq[0], 0.1, 1e-15);
+  EXPECT_EQ(s->dq[1], 0.0);
+  const double g = 600.0 / 0.835 * 0.2;
+  EXPECT_NEAR(s->J(0, 0), g * std::sin(0.1), 1e-4);
+  EXPECT_NEAR(s->J(1, 0), -g * std::cos(0.1), 1e-4);
+  EXPECT_EQ(s->J(0, 1), 0.0);  // a point of link 1: joint 2 does not move it
+  EXPECT_EQ(s->J(1, 1), 0.0);
+}
+
+TEST(TrueJacobianSample, NoneOffTheArmWithoutDepthOrOutsideTheImage) {
+  const vcl::sim::SceneConfig scene;
+  const vcl::sim::ArmKinematics k(scene.arm);
+  const vcl::sim::PinholeCamera cam = vcl::sim::makeStereoRig(scene.camera).left;
+  const Eigen::Vector2d px(300.2, 200.7), q(0.3, 1.5);
+  const auto [background, depth] = viewWith(px, 0, 0.8f);
+  EXPECT_FALSE(vcl::evaluation::trueJacobianSample(k, cam, background, depth, px, q, q).has_value());
+  const auto [obstacle, depth2] = viewWith(px, 10, 0.8f);
+  EXPECT_FALSE(vcl::evaluation::trueJacobianSample(k, cam, obstacle, depth2, px, q, q).has_value());
+  const auto [link2, no_depth] = viewWith(px, 2, std::nanf(""));
+  EXPECT_FALSE(vcl::evaluation::trueJacobianSample(k, cam, link2, no_depth, px, q, q).has_value());
+  const auto [link2b, depth3] = viewWith(px, 2, 0.8f);
+  EXPECT_TRUE(vcl::evaluation::trueJacobianSample(k, cam, link2b, depth3, px, q, q).has_value());
+  EXPECT_FALSE(vcl::evaluation::trueJacobianSample(k, cam, link2b, depth3, Eigen::Vector2d(-3, 10), q, q).has_value());
+  EXPECT_FALSE(
+      vcl::evaluation::trueJacobianSample(k, cam, link2b, depth3, px, q, Eigen::Vector2d(NAN, 0)).has_value());
 }

@@ -1,0 +1,99 @@
+#pragma once
+
+#include "visual_collision_learning/common/config_error.h"
+#include "visual_collision_learning/common/json.h"
+#include "visual_collision_learning/evaluation/body_extraction_accumulator.h"
+#include "visual_collision_learning/evaluation/collision_detection_accumulator.h"
+#include "visual_collision_learning/evaluation/jacobian_accumulator.h"
+#include "visual_collision_learning/evaluation/run_status_accumulator.h"
+#include "visual_collision_learning/evaluation/sift_matching_accumulator.h"
+#include "visual_collision_learning/evaluation/timing_accumulator.h"
+#include "visual_collision_learning/jacobian/jacobian_grid.h"
+#include "visual_collision_learning/sim/pinhole_camera.h"
+#include "visual_collision_learning/sim/scene_config.h"
+
+#include <cstdint>
+#include <string>
+
+namespace visual_collision_learning {
+namespace evaluation {
+
+/// The phases the driver labels its probes with (ExperimentStatus.phase with a probe_id).
+constexpr const char* kBodyAcquisitionPhase = "body_acquisition";
+constexpr const char* kJacobianLearningPhase = "jacobian_learning";
+constexpr const char* kJacobianPredictionPhase = "jacobian_prediction";  ///< held-out probes
+constexpr const char* kJacobianSequencePhase = "jacobian_sequence";      ///< chained relative probes
+constexpr const char* kCollisionTestPhase = "collision_test_a";          ///< Table 1 at the learning place
+constexpr const char* kCollisionMovedTestPhase = "collision_test_b";     ///< Table 1 at the moved place
+
+/// What the evaluation needs to know beyond the data: thresholds and the ground truth of the scene.
+struct EvaluationConfig {
+  double near_link_px = 15.0;       ///< "around the link": within this of an arm pixel [px], in (0, 200)
+  double match_tolerance_px = 3.0;  ///< a hand match within this of the true position is right [px], in (0, 50)
+  std::string primary_matcher;      ///< the matcher scored as the run's; empty: the first primary body's
+  sim::ArmConfig arm;               ///< the scene's arm
+  sim::PinholeCamera camera;        ///< the scene's left camera
+  double contact_distance_m = 0.01; ///< an image shows a collision when the arm is this close to an obstacle [m], in [0, 0.2]
+  /// @throws ConfigError naming the field ("near_link_px", "match_tolerance_px", "contact_distance") and its range.
+  void validate() const;
+};
+
+/// Every block of metrics.json, from plain data: route each datum to its accumulator (probes by phase through
+/// addProbe), then toJson(). The same class evaluates a live run (the evaluator nodelet) or a recorded one.
+class ExperimentMetrics {
+ public:
+  /// @throws ConfigError when `config` is out of range.
+  explicit ExperimentMetrics(const EvaluationConfig& config);
+
+  /// A probe the driver labelled with `phase`; probes of other phases are not scored.
+  void addProbe(const std::string& phase, std::uint32_t id);
+
+  /// The primary matcher, if none is configured yet (the first primary body's matcher names it).
+  void notePrimaryMatcher(const std::string& matcher) {
+    if (primary_matcher_.empty()) primary_matcher_ = matcher;
+  }
+  const std::string& primaryMatcher() const { return primary_matcher_; }
+  const EvaluationConfig& config() const { return config_; }
+
+  /// The least arm-obstacle distance after command `id` [m] (ground truth), for Table 1.
+  void addObstacleDistance(std::uint32_t id, double distance_m) {
+    collision_.addTruth(id, distance_m);
+    collision_moved_.addTruth(id, distance_m);
+  }
+  /// Each recogniser's verdict on the image after command `id` (collision_state); the first is the default.
+  void addCollisionVerdicts(std::uint32_t id, const std::vector<std::string>& recognizers, const std::vector<bool>& collision);
+
+  BodyExtractionAccumulator& bodies() { return bodies_; }
+  SiftMatchingAccumulator& matches() { return matches_; }
+  JacobianAccumulator& jacobian() { return jacobian_; }
+  TimingAccumulator& timing() { return timing_; }
+  RunStatusAccumulator& run() { return run_; }
+  const BodyExtractionAccumulator& bodies() const { return bodies_; }
+  const SiftMatchingAccumulator& matches() const { return matches_; }
+
+  /// "body found 95.0%, around link 100.0%, on link 90.0%; hand matches right 48.7%": the primary matcher over
+  /// the body-acquisition probes so far, for a progress log.
+  std::string bodyAcquisitionProgress() const;
+
+  /// seed, aborted, phases; collision_detection and collision_detection_moved when their test sets ran;
+  /// body_extraction and sift_matching when they have probes and data; jacobian when
+  /// `grid` (the final batch grid; may be null) and learning probes are there; timing.
+  /// @param wall_s the run's wall time so far [s]
+  Json toJson(const jacobian::JacobianGrid* grid, double wall_s) const;
+  /// toJson() written to `path` whole or not at all (writeFileAtomically). @throws std::runtime_error naming `path`.
+  void write(const std::string& path, const jacobian::JacobianGrid* grid, double wall_s) const;
+
+ private:
+  EvaluationConfig config_;
+  std::string primary_matcher_;
+  BodyExtractionAccumulator bodies_;
+  SiftMatchingAccumulator matches_;
+  JacobianAccumulator jacobian_;
+  TimingAccumulator timing_;
+  RunStatusAccumulator run_;
+  CollisionDetectionAccumulator collision_, collision_moved_;
+  std::string default_recognizer_;
+};
+
+}  // namespace evaluation
+}  // namespace visual_collision_learning

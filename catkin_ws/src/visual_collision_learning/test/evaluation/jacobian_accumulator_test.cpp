@@ -1,0 +1,71 @@
+#include "visual_collision_learning/evaluation/jacobian_accumulator.h"
+
+#include "grid_fixture.h"
+
+#include <gtest/gtest.h>
+
+namespace vcl = visual_collision_learning;
+namespace ev = vcl::evaluation;
+
+namespace {
+
+ev::CommandObservation observation(std::uint32_t id, Eigen::Vector2d q_before, Eigen::Vector2d q_after,
+                                   Eigen::Vector2d x, Eigen::Vector2d dx) {
+  ev::CommandObservation o;
+  o.id = id;
+  o.body_found = true;
+  o.body_px = x;
+  o.body_displacement_px = dx;
+  o.q_before = q_before;
+  o.q_after = q_after;
+  return o;
+}
+
+}  // namespace
+
+TEST(JacobianAccumulator, WritesTheOldKeysAndTheNewBlocksBesideThem) {
+  const vcl::sim::SceneConfig scene;
+  ev::JacobianAccumulator acc(scene.arm, vcl::sim::makeStereoRig(scene.camera).left);
+  EXPECT_FALSE(acc.hasData());
+  Eigen::Matrix2d J;
+  J << 100, 0, 0, 50;
+  acc.addLearningProbe(1);
+  EXPECT_TRUE(acc.hasData());
+  // A held-out probe: J dq = (10, 0) against (8, 0): relative 0.25, 2 px.
+  acc.addObservation(observation(2, {0.5, 0.5}, {0.6, 0.5}, {0, 0}, {8, 0}));
+  acc.addPrediction(2, {Eigen::Vector2d(8, 0), Eigen::Vector2d(10, 0), Eigen::Vector2d(9, 0)});
+  acc.addHeldOutProbe(2);
+  acc.addHeldOutProbe(3);  // planned, never observed
+  // A sequence of two: x^ = (200, 100) + (0, 5), seen (200, 106): 1 / 5 = 0.2.
+  acc.addObservation(observation(4, {0.5, 0.5}, {0.5, 0.6}, {200, 100}, {0, 5}));
+  acc.addObservation(observation(5, {0.5, 0.6}, {0.5, 0.7}, {200, 106}, {0, 6}));
+  acc.addSequenceProbe(4);
+  acc.addSequenceProbe(5);
+  const std::string dump = acc.block(ev::test::uniformGrid(J)).dump();
+  const char* expected =
+      "  \"held_out_count\": 1,\n"
+      "  \"prediction_median_rel_error\": 0.25,\n"
+      "  \"online_prediction_median_rel_error\": 0.125,\n"
+      "  \"online_predictions\": 1,\n"
+      "  \"held_out\": {\n"
+      "    \"planned\": 2,\n"
+      "    \"used\": 1,\n"
+      "    \"median_rel_error\": 0.25,\n"
+      "    \"p90_rel_error\": 0.25,\n"
+      "    \"median_abs_error_px\": 2\n"
+      "  },\n"
+      "  \"sequential\": {\n"
+      "    \"commands\": 2,\n"
+      "    \"used\": 1,\n"
+      "    \"median_rel_error\": 0.2,\n"
+      "    \"p90_rel_error\": 0.2\n"
+      "  },\n"
+      "  \"fixed_point\": {\n";
+  EXPECT_NE(dump.find(expected), std::string::npos) << dump;
+  // No true samples: every cell is valid but none has a reference.
+  EXPECT_EQ(dump.find("{\n  \"cells\": 4,\n  \"valid_cells\": 4,\n  \"cells_with_truth\": 0,\n"
+                      "  \"median_rel_error\": null,\n  \"p90_rel_error\": null,\n"),
+            0u)
+      << dump;
+  EXPECT_NE(dump.find("\"cell_rel_error\": [[null, null], [null, null]]"), std::string::npos) << dump;
+}
