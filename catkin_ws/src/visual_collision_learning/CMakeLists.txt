@@ -7,7 +7,7 @@ endif()
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  cv_bridge geometry_msgs image_transport message_generation nodelet pluginlib roscpp sensor_msgs std_msgs tf2
+  cv_bridge geometry_msgs image_transport message_generation nodelet pluginlib roscpp sensor_msgs std_msgs std_srvs tf2
   tf2_msgs tf2_ros visualization_msgs)
 
 find_package(Eigen3 REQUIRED)
@@ -23,6 +23,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_message_files(FILES
   BodyObservation.msg
   BodyVerdict.msg
+  CollisionState.msg
   ExperimentStatus.msg
   FeatureFrame.msg
   FeatureMatches.msg
@@ -41,7 +42,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_common ${PROJECT_NAME}_sim ${PROJECT_NAME}_vision ${PROJECT_NAME}_jacobian
   CATKIN_DEPENDS
-    cv_bridge geometry_msgs image_transport message_runtime nodelet pluginlib roscpp sensor_msgs std_msgs tf2
+    cv_bridge geometry_msgs image_transport message_runtime nodelet pluginlib roscpp sensor_msgs std_msgs std_srvs tf2
     tf2_msgs tf2_ros visualization_msgs
   DEPENDS OpenCV
 )
@@ -60,7 +61,7 @@ set(VCL_vision_LINKS common ${OpenCV_LIBS})
 set(VCL_jacobian_LINKS common ${VISP_LIBRARIES})
 set(VCL_collision_LINKS vision jacobian)
 set(VCL_planning_LINKS jacobian)
-set(VCL_experiment_LINKS jacobian vision)
+set(VCL_experiment_LINKS jacobian vision sim)  # sim: kinematics to lay out obstacles; never a learner
 set(VCL_evaluation_LINKS sim jacobian vision)
 set(VCL_CORE_LIBRARIES)
 foreach(module ${VCL_MODULES})
@@ -84,6 +85,9 @@ endforeach()
 # --- Thin ROS wrappers -------------------------------------------------------------------------
 add_library(${PROJECT_NAME}_nodelets
   src/nodelets/body_detector_nodelet.cpp
+  src/nodelets/collision_conversions.cpp
+  src/nodelets/collision_learner_nodelet.cpp
+  src/nodelets/collision_params.cpp
   src/nodelets/evaluator_nodelet.cpp
   src/nodelets/experiment_driver_nodelet.cpp
   src/nodelets/feature_conversions.cpp

@@ -32,4 +32,10 @@
          base_class_type="nodelet::Nodelet">
     <description>The only reader of ground_truth/: judges the learners and writes metrics.json.</description>
   </class>
+  <class name="visual_collision_learning/CollisionLearner"
+         type="visual_collision_learning::CollisionLearnerNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>Switched state-transition models (Jacobian, static) over the body's motion; memorises the
+      features that emerge when the static model takes over and recognises them in every image (paper Sec. 3.3).</description>
+  </class>
 </library>

@@ -15,6 +15,22 @@ experiment_driver:
     held_out_step: [0.0349, 0.0873]  # |dq| of both [rad] (2..5 deg)
     body_timeout: 10.0
     grid_timeout: 30.0        # wait for the estimator's latched jacobian_grid [s]
+  collision_learning:         # paper Sec. 3.3, 4.3, Table 1: a box beside link 2 at A (learning and test), then at B
+    box_size: [0.08, 0.08, 0.15]   # [m]
+    place_a: [0.20, 0.25]     # the posture at which link 2 touches the box, as fractions of each joint's range
+    place_b: [0.85, 0.45]     # never seen while learning; 0.2 m from A in the default scene, as in the paper
+    along: 0.7                # the box stands at 70 % of link 2's length
+    gap: 0.005                # [m] between link 2 and the box at the touch posture
+    episodes: 30              # learning approaches
+    back_off: [0.035, 0.175]  # an approach starts 2..10 deg back in q2 from the touch posture [rad]
+    spread: 0.08              # and within +-4.6 deg of it in q1 [rad]
+    push: [0.035, 0.07]       # each push: 2..4 deg towards the box in q2 [rad]
+    push_q1: 0.017            # and up to +-1 deg in q1 [rad]
+    max_pushes: 8
+    test_images: 294          # per place, as Table 1
+    test_approaches: 21       # approaches that end in contact (Table 1 had 21 collision images)
+    near: [0.009, 0.26]       # the other test postures: 0.5..15 deg back in q2 from the touch posture [rad]
+    timeout: 10.0             # wait for collision_state [s]
 
 jacobian_estimator:
   grid:                       # n1 x n2 nodes over the arm's joint range (the scene's arm/q_min, q_max; on a
@@ -55,7 +71,50 @@ body_detector:
   min_motion_px: 1.0
   motion_gate_px: 0.5         # only matches that moved this much are clustered (0: all, as the paper)
   max_joint_step: 0.2         # larger commands reposition the arm and are not body probes (tests reach 10 deg)
+  noise_store:                # the unmatched keypoints kept for the collision learner's filter, bounded
+    max_entries: 20000        # ~10 MB on disk; beyond it a seeded uniform sample of all offered is kept
+    dedup_px: 2.0             # the same descriptor (within dedup_distance) within 2 px is kept once
+    dedup_distance: 150.0
+
+collision_learner:            # paper Sec. 3.3: switched state-transition models, collision-relevant features
+  learning: false             # the driver switches it on for learning and off for the test sets
+  max_joint_step: 0.2         # larger commands reposition the arm: no transition is assessed [rad]
+  stamp_tolerance: 0.0        # [s] between a step and its image (a camera's latency on a real arm)
+  recognizers: [consistent, paper]   # the first is the default; both run on every image
+  switcher:
+    sigma_px: 3.0             # scale of the prediction errors in the responsibilities
+    account_threshold_px: 6.0 # a model accounts for a transition within this error; else one is created
+    max_models: 2             # Eq. 5 and Eq. 6, the paper's setting
+  blocked:                    # from vision alone: |J dq| should have been visible and the body did not move
+    min_expected_motion_px: 4.0
+    max_still_fraction: 0.25
+    still_px: 1.5
+  local_motion:               # the body's motion from the matches around x(t) when no moving cluster is found
+    radius_px: 25.0
+    min_matches: 3
+    veto_min_matches: 3
+    veto_fraction: 0.3
+  filter:                     # emerged features kept for the memory
+    noise_distance: 150.0     # dropped when this close to a noise feature (the paper's filter, Fig. 4(b))
+    spatial_gate: true        # and kept only near the body, where a contact happens
+    near_body_px: 80.0
+    min_size_px: 0.0
+  memory:
+    dedup_distance: 100.0
+    dedup_px: 3.0
+    max_entries: 2000
+  paper:                      # the paper's recogniser: enough keypoints matching the memory
+    match_distance: 200.0
+    ratio: 0.8
+    min_matches: 3
+  consistent:                 # ours: the same matches, near the body and at a consistent scale
+    match_distance: 200.0
+    ratio: 0.8
+    near_body_px: 80.0
+    max_size_ratio: 1.6
+    min_matches: 3
 
 evaluator:
   near_link_px: 15.0          # "around the link"
   match_tolerance_px: 3.0     # a hand match within 3 px of the true position is a success
+  contact_distance: 0.01      # [m] an image shows a collision when the arm is this close to an obstacle

@@ -31,6 +31,11 @@
     <!-- Only scene/arm/q_min and q_max are read: the grid spans the arm's joint limits. -->
     <rosparam command="load" file="$(arg scene)" ns="scene"/>
   </node>
+  <node pkg="nodelet" type="nodelet" name="collision_learner"
+        args="load visual_collision_learning/CollisionLearner $(arg manager) --no-bond" output="screen">
+    <param name="noise_store_path" value="$(arg results_dir)/models/noise_features.yml"/>
+    <param name="memory_path" value="$(arg results_dir)/models/collision_features.yml"/>
+  </node>
   <node pkg="nodelet" type="nodelet" name="evaluator"
         args="load visual_collision_learning/Evaluator $(arg manager) --no-bond" output="screen">
     <param name="results_dir" value="$(arg results_dir)"/>
@@ -51,6 +56,6 @@
   <!-- rosbag needs the folder before the evaluator makes it: the prefix makes it first. -->
   <node if="$(arg record)" pkg="rosbag" type="record" name="record"
         launch-prefix="bash -c 'mkdir -p $(arg results_dir) &amp;&amp; exec &quot;$0&quot; &quot;$@&quot;'"
-        args="-O $(arg results_dir)/experiment.bag arm/command arm/step joint_states features body experiment/status
+        args="-O $(arg results_dir)/experiment.bag arm/command arm/step joint_states features body collision_state experiment/status
               stereo/left/image_raw stereo/left/camera_info"/>
 </launch>

@@ -30,7 +30,8 @@ background:
 obstacles: []
 simulation:
   max_substep: 0.0087266           # 0.5 deg between collision checks
-  stop_at_contact: false           # false: a blocked command leaves the arm where it was (paper Eq. 6)
+  stop_at_contact: true            # a real arm stops at the contact (the next push then leaves it there, Eq. 6);
+                                   # false: a blocked command leaves the arm where it was
   pixel_noise_stddev: 0.0
   noise_seed: 1
   texture_seed: 7

@@ -3,6 +3,7 @@
 
 #include "visual_collision_learning/common/config_error.h"
 #include "visual_collision_learning/experiment/phases/body_acquisition_phase.h"
+#include "visual_collision_learning/experiment/phases/collision_learning_phase.h"
 #include "visual_collision_learning/experiment/phases/jacobian_learning_phase.h"
 
 #include <algorithm>
@@ -17,6 +18,8 @@ const std::vector<PhaseInfo>& phaseRegistry() {
        &makeBodyAcquisitionPhase},
       {"jacobian_learning", "how commands move it: the image Jacobian over a joint grid (paper Sec. 3.2, 4.2)",
        &makeJacobianLearningPhase},
+      {"collision_learning", "what a collision looks like: switched models, memorised features (paper Sec. 3.3, 4.3)",
+       &makeCollisionLearningPhase},
   };
   return registry;
 }

@@ -82,6 +82,7 @@ void ExperimentDriverNodelet::onInit() {
   ros::NodeHandle& pnh = getPrivateNodeHandle();
   std::vector<std::string> names;
   experiment::JointLimits limits;
+  sim::SceneConfig scene;
   double step_timeout = 10.0;
   try {
     ParamReader p = ParamReader::fromNodeHandle(pnh);
@@ -96,7 +97,7 @@ void ExperimentDriverNodelet::onInit() {
     if (!(step_timeout > 0)) throw ParamError(p.fullName("step_timeout") + ": must be > 0 s");
     // The arm's joint limits: the scene's, for the simulator. The learners never get the scene.
     ParamReader scene_params = p.child("scene");
-    const sim::SceneConfig scene = readScene(scene_params);
+    scene = readScene(scene_params);
     limits.q_min = Eigen::Vector2d(scene.arm.q_min[0], scene.arm.q_min[1]);
     limits.q_max = Eigen::Vector2d(scene.arm.q_max[0], scene.arm.q_max[1]);
     // Every registered phase has a section; only those that run are read (and checked for unknown keys).
@@ -116,7 +117,7 @@ void ExperimentDriverNodelet::onInit() {
   }
   arm_ = std::make_unique<RosArmPort>(nh, limits, step_timeout, stop_);
   perception_ = std::make_unique<RosPerceptionPort>(nh, stop_);
-  scene_ = std::make_unique<RosScenePort>(nh);
+  scene_ = std::make_unique<RosScenePort>(nh, scene);
   progress_ = std::make_unique<RosProgressPort>(nh, "ros.visual_collision_learning." + getName(), names, seed_, *arm_);
   thread_ = std::thread(&ExperimentDriverNodelet::run, this);
 }

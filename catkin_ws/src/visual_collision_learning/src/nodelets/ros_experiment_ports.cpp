@@ -3,6 +3,8 @@
 #include "jacobian_conversions.h"
 #include "visual_collision_learning/MotorCommand.h"
 
+#include <std_srvs/SetBool.h>
+
 #include <geometry_msgs/Quaternion.h>
 
 #include <chrono>
@@ -60,7 +62,11 @@ experiment::ArmStep RosArmPort::move(const Eigen::Vector2d& q, Mode mode) {
   return out;
 }
 
-RosPerceptionPort::RosPerceptionPort(ros::NodeHandle& nh, const std::atomic<bool>& stop) : bodies_(stop), stop_(stop) {
+RosPerceptionPort::RosPerceptionPort(ros::NodeHandle& nh, const std::atomic<bool>& stop)
+    : bodies_(stop), collisions_(stop), stop_(stop) {
+  collision_sub_ = nh.subscribe<CollisionState>("collision_state", 50,
+                                                [this](const CollisionStateConstPtr& m) { collisions_.put(m->id, m); });
+  set_learning_ = nh.serviceClient<std_srvs::SetBool>("collision_learner/set_learning");
   body_sub_ = nh.subscribe<BodyObservation>("body", 50, [this](const BodyObservationConstPtr& m) { bodies_.put(m->id, m); });
   grid_sub_ = nh.subscribe<JacobianGrid>("jacobian_grid", 1, [this](const JacobianGridConstPtr& m) {
     std::lock_guard<std::mutex> lock(grid_mutex_);
@@ -91,6 +97,28 @@ jacobian::JacobianGridSpec RosPerceptionPort::jacobianGrid(double timeout_s) {
   }
   throw experiment::PortError("no jacobian_grid within " + std::to_string(timeout_s) +
                               " s: is the Jacobian estimator running?");
+}
+
+std::optional<experiment::CollisionSighting> RosPerceptionPort::collision(std::uint32_t command_id, double timeout_s) {
+  const CollisionStateConstPtr m = collisions_.take(command_id, timeout_s);
+  if (!m) return std::nullopt;
+  experiment::CollisionSighting c;
+  c.id = m->id;
+  c.responsible_model = m->responsible_model;
+  c.collision = m->collision;
+  c.memorised = m->memorised;
+  return c;
+}
+
+void RosPerceptionPort::setCollisionLearning(bool enabled) {
+  if (!set_learning_.waitForExistence(ros::Duration(10.0))) {
+    throw experiment::PortError("no collision_learner/set_learning service within 10 s: is the collision learner running?");
+  }
+  std_srvs::SetBool srv;
+  srv.request.data = enabled;
+  if (!set_learning_.call(srv) || !srv.response.success) {
+    throw experiment::PortError("collision_learner/set_learning refused: " + srv.response.message);
+  }
 }
 
 void RosScenePort::setObstacles(const std::vector<experiment::ObstaclePlacement>& obstacles) {
@@ -147,8 +175,9 @@ void RosProgressPort::finish(bool aborted) {
   ExperimentStatusPtr s = boost::make_shared<ExperimentStatus>();
   s->header.stamp = ros::Time::now();
   s->phases = phases_;
-  s->phase = aborted ? "aborted" : (phases_.empty() ? "" : phases_.back());
-  s->phase_done = true;
+  // Not a phase's end (each phase reported its own, with its wall time and commands): the run's.
+  s->phase = aborted ? "aborted" : "done";
+  s->phase_done = false;
   s->experiment_done = true;
   s->seed = seed_;
   status_pub_.publish(ExperimentStatusConstPtr(s));
@@ -156,5 +185,6 @@ void RosProgressPort::finish(bool aborted) {
 
 template class IdMailbox<StepResult>;
 template class IdMailbox<BodyObservation>;
+template class IdMailbox<CollisionState>;
 
 }  // namespace visual_collision_learning

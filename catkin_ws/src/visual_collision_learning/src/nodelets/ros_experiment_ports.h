@@ -3,6 +3,7 @@
 // The experiment's ports (experiment/ports.h) over ROS topics and services, for the ExperimentDriver.
 
 #include "visual_collision_learning/BodyObservation.h"
+#include "visual_collision_learning/CollisionState.h"
 #include "visual_collision_learning/ExperimentStatus.h"
 #include "visual_collision_learning/JacobianGrid.h"
 #include "visual_collision_learning/SetObstacles.h"
@@ -67,12 +68,19 @@ class RosPerceptionPort : public experiment::PerceptionPort {
   RosPerceptionPort(ros::NodeHandle& nh, const std::atomic<bool>& stop);
   std::optional<experiment::BodySighting> body(std::uint32_t command_id, double timeout_s) override;
   jacobian::JacobianGridSpec jacobianGrid(double timeout_s) override;
+  std::optional<experiment::CollisionSighting> collision(std::uint32_t command_id, double timeout_s) override;
+  void setCollisionLearning(bool enabled) override;
   bool connected() const { return body_sub_.getNumPublishers() > 0; }
-  void wakeAll() { bodies_.wakeAll(); }
+  void wakeAll() {
+    bodies_.wakeAll();
+    collisions_.wakeAll();
+  }
 
  private:
-  ros::Subscriber body_sub_, grid_sub_;
+  ros::Subscriber body_sub_, grid_sub_, collision_sub_;
+  ros::ServiceClient set_learning_;
   IdMailbox<BodyObservation> bodies_;
+  IdMailbox<CollisionState> collisions_;
   std::mutex grid_mutex_;
   JacobianGridConstPtr grid_;
   const std::atomic<bool>& stop_;
@@ -81,12 +89,15 @@ class RosPerceptionPort : public experiment::PerceptionPort {
 /// sim/set_obstacles; on a real arm there is no such service and the driver has no scene port.
 class RosScenePort : public experiment::ScenePort {
  public:
-  explicit RosScenePort(ros::NodeHandle& nh) : client_(nh.serviceClient<SetObstacles>("sim/set_obstacles")) {}
+  RosScenePort(ros::NodeHandle& nh, const sim::SceneConfig& scene)
+      : client_(nh.serviceClient<SetObstacles>("sim/set_obstacles")), scene_(scene) {}
+  const sim::SceneConfig& description() const override { return scene_; }
   void setObstacles(const std::vector<experiment::ObstaclePlacement>& obstacles) override;
   bool available() { return client_.waitForExistence(ros::Duration(5.0)); }
 
  private:
   ros::ServiceClient client_;
+  sim::SceneConfig scene_;
 };
 
 /// experiment/status (latched) and the console, under the driver's logger name.

@@ -78,6 +78,10 @@ class VisionPerception : public ex::PerceptionPort {
   visual_collision_learning::jacobian::JacobianGridSpec jacobianGrid(double) override {
     throw ex::PortError("body_acquisition needs no grid");
   }
+  std::optional<ex::CollisionSighting> collision(std::uint32_t, double) override {
+    throw ex::PortError("body_acquisition needs no collision learner");
+  }
+  void setCollisionLearning(bool) override { throw ex::PortError("body_acquisition needs no collision learner"); }
   std::map<std::uint32_t, vision::BodyResult> results;
 
  private:
@@ -88,6 +92,7 @@ class VisionPerception : public ex::PerceptionPort {
 class SimScene : public ex::ScenePort {
  public:
   explicit SimScene(sim::Simulator& s) : sim_(s) {}
+  const sim::SceneConfig& description() const override { return sim_.config(); }
   void setObstacles(const std::vector<ex::ObstaclePlacement>& obstacles) override {
     ASSERT_TRUE(obstacles.empty());  // body acquisition only ever clears
     std::string message;

@@ -26,15 +26,18 @@ class FakeArm : public ArmPort {
     step.id = static_cast<std::uint32_t>(sent.size());
     step.accepted = true;
     step.q_before = q_;
-    q_ = mode == Mode::kAbsolute ? q : Eigen::Vector2d(q_ + q);
+    const Eigen::Vector2d target = mode == Mode::kAbsolute ? q : Eigen::Vector2d(q_ + q);
+    step.dq_commanded = target - q_;
+    q_ = target;
+    if (q_[1] > q2_wall) q_[1] = q2_wall;  // an obstacle stops joint 2 (stop at contact)
     step.q_after = q_;
-    step.dq_commanded = step.q_after - step.q_before;
     steps.push_back(step);
     return step;
   }
   JointLimits jointLimits() const override { return limits_; }
   std::vector<SentCommand> sent;
   std::vector<ArmStep> steps;
+  double q2_wall = 1e9;  ///< [rad] joint 2 stops here, as at an obstacle
 
  private:
   JointLimits limits_;
@@ -58,13 +61,23 @@ class FakePerception : public PerceptionPort {
     if (!has_grid) throw PortError("no jacobian_grid within " + std::to_string(timeout_s) + " s");
     return grid;
   }
-  std::vector<std::uint32_t> asked, missing;
+  std::optional<CollisionSighting> collision(std::uint32_t id, double /*timeout_s*/) override {
+    collisions_asked.push_back(id);
+    CollisionSighting c;
+    c.id = id;
+    return c;
+  }
+  void setCollisionLearning(bool enabled) override { learning.push_back(enabled); }
+  std::vector<std::uint32_t> asked, missing, collisions_asked;
+  std::vector<bool> learning;
   bool has_grid = true;
   jacobian::JacobianGridSpec grid;
 };
 
 class FakeScene : public ScenePort {
  public:
+  const sim::SceneConfig& description() const override { return scene; }
+  sim::SceneConfig scene;
   void setObstacles(const std::vector<ObstaclePlacement>& obstacles) override { calls.push_back(obstacles); }
   std::vector<std::vector<ObstaclePlacement>> calls;
 };

@@ -3,7 +3,9 @@
 
 #include "visual_collision_learning/common/config_error.h"
 #include "visual_collision_learning/experiment/body_acquisition_plan.h"
+#include "visual_collision_learning/experiment/obstacle_layout.h"
 #include "visual_collision_learning/experiment/phases/body_acquisition_phase.h"
+#include "visual_collision_learning/experiment/phases/collision_learning_phase.h"
 #include "visual_collision_learning/experiment/phases/jacobian_learning_phase.h"
 #include "visual_collision_learning/jacobian/test_displacements.h"
 
@@ -194,4 +196,70 @@ TEST(JacobianLearningPhase, TheFactoryNamesABadValue) {
   }
   c.set("dq", {0.1, 0.2});
   EXPECT_NE(ex::makeJacobianLearningPhase(c), nullptr);
+}
+
+namespace {
+
+ex::CollisionLearningPhase::Config collisionConfig() {
+  ex::CollisionLearningPhase::Config c;
+  c.box_size = Eigen::Vector3d(0.08, 0.08, 0.15);
+  c.place_a = Eigen::Vector2d(0.2, 0.25);
+  c.place_b = Eigen::Vector2d(0.85, 0.45);
+  c.along = 0.7;
+  c.gap = 0.005;
+  c.episodes = 4;
+  c.back_off = Eigen::Vector2d(0.05, 0.1);
+  c.spread = 0.05;
+  c.push = Eigen::Vector2d(0.035, 0.07);
+  c.push_q1 = 0.01;
+  c.max_pushes = 8;
+  c.test_images = 20;
+  c.test_approaches = 3;
+  c.near = Eigen::Vector2d(0.01, 0.2);
+  c.timeout = 1.0;
+  return c;
+}
+
+}  // namespace
+
+TEST(CollisionLearningPhase, LearnsAtAThenTestsAtAAndBWithLearningOff) {
+  Rig rig;
+  const double touch_a = jac::degToRad(50 + 0.25 * 100);  // place A's q2: 75 deg
+  rig.arm.q2_wall = touch_a;  // a fake obstacle where the box stands (the fake arm ignores boxes)
+  ex::CollisionLearningPhase(collisionConfig()).run(rig.context);
+  EXPECT_EQ(rig.perception.learning, (std::vector<bool>{true, false}));
+  const auto sets = probesBySet(rig.progress.reports);
+  EXPECT_EQ(sets.at("collision_test_a"), 20);
+  EXPECT_EQ(sets.at("collision_test_b"), 20);
+  EXPECT_GE(sets.at("collision_learning"), 4 * 3);  // start, >= 1 push, and the push again per approach
+  // Every probe's verdict is waited for: lockstep with the learner.
+  EXPECT_EQ(rig.perception.collisions_asked.size(), static_cast<std::size_t>(sets.at("collision_learning") + 40));
+  // Boxes: cleared, A, cleared, B, cleared at the end; A and B beside link 2 and 0.2 m apart in the default scene.
+  ASSERT_EQ(rig.scene.calls.size(), 5u);
+  ASSERT_EQ(rig.scene.calls[1].size(), 1u);
+  ASSERT_EQ(rig.scene.calls[3].size(), 1u);
+  EXPECT_EQ(rig.scene.calls[1][0].name, "box_a");
+  EXPECT_EQ(rig.scene.calls[3][0].name, "box_b");
+  EXPECT_NEAR((rig.scene.calls[1][0].position - rig.scene.calls[3][0].position).norm(), 0.2, 0.005);
+  EXPECT_TRUE(rig.scene.calls[4].empty());
+  // A learning approach that hit the wall pushes once more, into it.
+  int pushes_at_wall = 0;
+  for (const ex::ArmStep& s : rig.arm.steps) pushes_at_wall += s.q_before[1] == touch_a && s.q_after[1] == touch_a;
+  EXPECT_GE(pushes_at_wall, 1);
+  EXPECT_TRUE(rig.progress.reports.back().phase_done);
+}
+
+TEST(CollisionLearningPhase, BoxBesideLink2StandsOnTheTableAtTheTouchPosture) {
+  const ex::ObstaclePlacement box = ex::boxBesideLink2(visual_collision_learning::sim::SceneConfig(),
+                                                       Eigen::Vector2d(0.0, M_PI / 2), 0.5, 0.01,
+                                                       Eigen::Vector3d(0.1, 0.1, 0.2), "b");
+  // q = (0, 90 deg): link 2 goes from (0.3, 0) along +y; its counter-clockwise side faces -x. Centre: 0.125
+  // along the link, 0.025 (half width) + 0.01 + 0.05 off it, on the table (z = -0.06) by half its height.
+  EXPECT_NEAR(box.position.x(), 0.3 - 0.085, 1e-12);
+  EXPECT_NEAR(box.position.y(), 0.125, 1e-12);
+  EXPECT_NEAR(box.position.z(), -0.06 + 0.1, 1e-12);
+  EXPECT_NEAR(box.yaw, M_PI / 2, 1e-12);
+  EXPECT_THROW(ex::boxBesideLink2(visual_collision_learning::sim::SceneConfig(), Eigen::Vector2d(0, 1), 1.5, 0.01,
+                                  Eigen::Vector3d(0.1, 0.1, 0.2), "b"),
+               ConfigError);
 }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "visual_collision_learning/jacobian/jacobian_grid_spec.h"
+#include "visual_collision_learning/sim/scene_config.h"
 
 #include <Eigen/Core>
 
@@ -57,6 +58,14 @@ struct BodySighting {
   std::string reason;                                   ///< why not found
 };
 
+/// The collision learner's verdict on one command (collision_state).
+struct CollisionSighting {
+  std::uint32_t id = 0;
+  std::uint32_t responsible_model = 0;  ///< 0: the Jacobian model (Eq. 5); 1: the static one (Eq. 6), once created
+  bool collision = false;               ///< the default recogniser saw collision-relevant features in the image
+  std::uint32_t memorised = 0;          ///< features memorised from this transition
+};
+
 /// What the learners make of the commands.
 class PerceptionPort {
  public:
@@ -66,6 +75,11 @@ class PerceptionPort {
   /// The joint-space grid the Jacobian estimator learns (its n1 x n2 and joint range), so that the sweep
   /// visits exactly its nodes. @throws PortError when the estimator does not announce it within timeout_s.
   virtual jacobian::JacobianGridSpec jacobianGrid(double timeout_s) = 0;
+  /// The collision learner's verdict on command `command_id`; std::nullopt when none arrives in time.
+  virtual std::optional<CollisionSighting> collision(std::uint32_t command_id, double timeout_s) = 0;
+  /// Lets the collision learner memorise features (learning) or only recognise them (test sets).
+  /// @throws PortError when the learner does not answer.
+  virtual void setCollisionLearning(bool enabled) = 0;
 };
 
 /// A box obstacle in the world frame (REP 103: metres, radians).
@@ -80,6 +94,8 @@ struct ObstaclePlacement {
 class ScenePort {
  public:
   virtual ~ScenePort() = default;
+  /// The simulated scene, so that a phase can lay out obstacles relative to the arm. Never given to a learner.
+  virtual const sim::SceneConfig& description() const = 0;
   /// Replaces the obstacles. @throws PortError with the scene's reason when it refuses.
   virtual void setObstacles(const std::vector<ObstaclePlacement>& obstacles) = 0;
 };

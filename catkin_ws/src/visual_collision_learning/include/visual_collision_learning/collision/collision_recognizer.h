@@ -1,0 +1,44 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "visual_collision_learning/vision/feature_set.h"
+
+namespace visual_collision_learning {
+namespace collision {
+
+/// What a recogniser may know about the frame besides its features.
+struct RecognitionContext {
+  bool body_known = false;                            ///< body_px holds the body position in this frame
+  Eigen::Vector2d body_px = Eigen::Vector2d::Zero();  ///< [px]
+};
+
+/// A recogniser's verdict on one frame (the collision_state message's "collision features present, where").
+struct Recognition {
+  std::string recognizer;                     ///< the recogniser's name()
+  bool collision = false;                     ///< the frame holds collision-relevant features
+  std::vector<int> feature_indices;           ///< the frame keypoints that count, ascending
+  std::vector<Eigen::Vector2d> positions_px;  ///< their image positions [px], same order
+  std::vector<int> memory_indices;            ///< the memory entry each matched, same order
+  /// Evidence for a collision: the number of keypoints that count (compare with the recogniser's min_matches).
+  double score = 0.0;
+  std::string reason;  ///< one sentence: why (not) a collision, with the numbers
+};
+
+/// Decides whether a frame holds collision-relevant features (paper §3.3-3.4, Table 1), against a
+/// CollisionFeatureMemory the implementation was given. Implementations cache an index of the memory and rebuild
+/// it when the memory changed, so recognize() is not const and an instance must not be shared between threads.
+class CollisionRecognizer {
+ public:
+  /// Recognisers are owned through this interface.
+  virtual ~CollisionRecognizer() = default;
+  /// "paper" or "consistent" (the names makeCollisionRecognizer accepts).
+  virtual std::string name() const = 0;
+  /// @throws std::invalid_argument when the frame is malformed (vision::FeatureSet::validationError()).
+  virtual Recognition recognize(const vision::FeatureSet& frame, const RecognitionContext& context) = 0;
+};
+
+}  // namespace collision
+}  // namespace visual_collision_learning

@@ -1,0 +1,265 @@
+#include "visual_collision_learning/collision/collision_learner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <sstream>
+#include <stdexcept>
+
+#include "visual_collision_learning/collision/config_error.h"
+#include "visual_collision_learning/collision/jacobian_transition_model.h"
+#include "visual_collision_learning/collision/recognizer_factory.h"
+#include "visual_collision_learning/collision/static_transition_model.h"
+
+namespace visual_collision_learning {
+namespace collision {
+
+namespace {
+
+const CollisionLearnerConfig& validated(const CollisionLearnerConfig& config) {
+  config.validate();
+  return config;
+}
+
+template <typename T>
+std::shared_ptr<const T> nonNull(std::shared_ptr<const T> p, const char* what) {
+  if (!p) throw std::invalid_argument(std::string("CollisionLearner: the ") + what + " is null");
+  return p;
+}
+
+std::vector<std::unique_ptr<StateTransitionModel>> jacobianOnly(std::shared_ptr<const jacobian::JacobianGrid> grid) {
+  std::vector<std::unique_ptr<StateTransitionModel>> models;
+  models.push_back(std::make_unique<JacobianTransitionModel>(std::move(grid)));
+  return models;
+}
+
+/// The paper's second model, Eq. 6, for every transition no model accounts for.
+std::unique_ptr<StateTransitionModel> makeStaticModel(const Transition&, const Eigen::Vector2d&) {
+  return std::make_unique<StaticTransitionModel>();
+}
+
+void checkMatches(const vision::MatchResult& m, const vision::FeatureSet& before, const vision::FeatureSet& after) {
+  auto inside = [](int i, const vision::FeatureSet& f) { return i >= 0 && static_cast<std::size_t>(i) < f.size(); };
+  for (const vision::Match& match : m.matches) {
+    if (!inside(match.before, before) || !inside(match.after, after)) {
+      std::ostringstream s;
+      s << "CollisionLearner::step: match " << match.before << " -> " << match.after << " is outside the frames ("
+        << before.size() << " and " << after.size() << " keypoints)";
+      throw std::invalid_argument(s.str());
+    }
+  }
+  for (int i : m.unmatched_after) {
+    if (!inside(i, after)) {
+      throw std::invalid_argument("CollisionLearner::step: unmatched after-index " + std::to_string(i) +
+                                  " is outside the after frame");
+    }
+  }
+}
+
+}  // namespace
+
+void LocalMotionConfig::validate() const {
+  if (!(radius_px > 0.0 && radius_px <= 1e4)) {
+    throw ConfigError("collision.local_motion.radius_px", mustBe("in (0, 1e4]", radius_px));
+  }
+  if (min_matches < 1 || min_matches > 100000) {
+    throw ConfigError("collision.local_motion.min_matches", mustBe("in [1, 100000]", min_matches));
+  }
+  if (veto_min_matches < 0 || veto_min_matches > 100000) {
+    throw ConfigError("collision.local_motion.veto_min_matches", mustBe("in [0, 100000]", veto_min_matches));
+  }
+  if (!(veto_fraction > 0.0 && veto_fraction <= 1.0)) {
+    throw ConfigError("collision.local_motion.veto_fraction", mustBe("in (0, 1]", veto_fraction));
+  }
+}
+
+void CollisionLearnerConfig::validate() const {
+  switcher.validate();
+  blocked.validate();
+  local_motion.validate();
+  filter.validate();
+  memory.validate();
+  paper.validate();
+  consistent.validate();
+  const std::vector<std::string> known = recognizerNames();
+  for (std::size_t i = 0; i < recognizers.size(); ++i) {
+    if (std::find(known.begin(), known.end(), recognizers[i]) == known.end()) {
+      throw ConfigError("collision.recognizers", "must be one of paper, consistent, got '" + recognizers[i] + "'");
+    }
+    if (std::find(recognizers.begin(), recognizers.begin() + static_cast<std::ptrdiff_t>(i), recognizers[i]) !=
+        recognizers.begin() + static_cast<std::ptrdiff_t>(i)) {
+      throw ConfigError("collision.recognizers", "'" + recognizers[i] + "' is listed twice");
+    }
+  }
+  try {
+    matching.validate();
+  } catch (const ConfigError& e) {
+    // "matching.<field>: <problem>" -> "collision.matching.<field>: <problem>"
+    const std::string what = e.what();
+    throw ConfigError("collision." + e.parameter(), what.substr(std::min(what.size(), e.parameter().size() + 2)));
+  }
+}
+
+std::string toString(ObservationSource source) {
+  switch (source) {
+    case ObservationSource::kNone:
+      return "none";
+    case ObservationSource::kBodyDetector:
+      return "body_detector";
+    case ObservationSource::kLocalMotion:
+      return "local_motion";
+    case ObservationSource::kVetoMotion:
+      return "veto_motion";
+  }
+  return "unknown";
+}
+
+CollisionLearner::CollisionLearner(const CollisionLearnerConfig& config,
+                                   std::shared_ptr<const jacobian::JacobianGrid> grid,
+                                   std::shared_ptr<const vision::NoiseFeatureStore> noise)
+    : config_(validated(config)),
+      grid_(nonNull(std::move(grid), "Jacobian grid")),
+      noise_(nonNull(std::move(noise), "noise feature store")),
+      memory_(std::make_shared<CollisionFeatureMemory>(config_.memory)),
+      matcher_(config_.matching),
+      switcher_(jacobianOnly(grid_), &makeStaticModel, config_.switcher) {
+  for (const std::string& name : config_.recognizers) {
+    recognizers_.push_back(makeCollisionRecognizer(name, memory_, config_.paper, config_.consistent));
+  }
+}
+
+void CollisionLearner::setJacobianGrid(std::shared_ptr<const jacobian::JacobianGrid> grid) {
+  grid_ = nonNull(std::move(grid), "Jacobian grid");
+  switcher_.replaceModel(0, std::make_unique<JacobianTransitionModel>(grid_));
+}
+
+void CollisionLearner::setNoiseStore(std::shared_ptr<const vision::NoiseFeatureStore> noise) {
+  noise_ = nonNull(std::move(noise), "noise feature store");
+}
+
+void CollisionLearner::loadMemory(const std::string& path) {
+  *memory_ = CollisionFeatureMemory::load(path, config_.memory);
+}
+
+StepReport CollisionLearner::step(const StepInput& input) {
+  const auto start = std::chrono::steady_clock::now();
+
+  // Every check before anything changes.
+  for (const auto* frame : {&input.before, &input.after}) {
+    const std::string bad = frame->validationError();
+    if (!bad.empty()) {
+      throw std::invalid_argument(std::string("CollisionLearner::step: ") +
+                                  (frame == &input.before ? "before" : "after") + " frame: " + bad);
+    }
+  }
+  if (!input.q_before.allFinite() || !input.q_after.allFinite() || !input.dq_commanded.allFinite()) {
+    throw std::invalid_argument("CollisionLearner::step: q_before, q_after or dq_commanded is not finite");
+  }
+  if ((input.body_before.known && !input.body_before.position_px.allFinite()) ||
+      (input.body_after.known && !input.body_after.position_px.allFinite())) {
+    throw std::invalid_argument("CollisionLearner::step: a known body position is not finite");
+  }
+  vision::MatchResult computed;
+  if (input.matches) {
+    checkMatches(*input.matches, input.before, input.after);
+  } else {
+    computed = matcher_.match(input.before, input.after);
+  }
+  const vision::MatchResult& matches = input.matches ? *input.matches : computed;
+
+  StepReport report;
+  report.measured_dq = input.q_after - input.q_before;
+  report.joints_blocked =
+      input.dq_commanded.norm() > 0.0 && report.measured_dq.norm() < 0.5 * input.dq_commanded.norm();
+  report.emerged = emergedFeatures(input.after, matches);
+  report.body_before = input.body_before.known ? input.body_before : tracked_;
+
+  bool have_jacobian = false;
+  try {
+    report.predicted_motion_px = JacobianTransitionModel(grid_).predictedMotion(input.q_before, input.dq_commanded);
+    have_jacobian = true;
+  } catch (const PredictionUnavailable& e) {
+    report.reason = e.what();
+  }
+
+  if (!report.body_before.known) {
+    report.reason = "x(t) unknown: no body position before the command";
+  } else {
+    const Eigen::Vector2d x_t = report.body_before.position_px;
+    // x(t + dt).
+    if (input.body_after.known) {
+      report.observation = ObservationSource::kBodyDetector;
+      report.observed_px = input.body_after.position_px;
+    } else {
+      const LocalMotionConfig& lm = config_.local_motion;
+      report.local_motion = observedBodyMotion(input.before, input.after, matches, x_t, lm.radius_px, lm.min_matches);
+      const double expected = report.predicted_motion_px.norm();
+      if (have_jacobian && lm.veto_min_matches > 0 && expected > 0.0) {
+        report.moved_as_predicted =
+            bodyMotionAsPredicted(input.before, input.after, matches, x_t, lm.radius_px, report.predicted_motion_px,
+                                  lm.veto_fraction * expected, lm.veto_min_matches);
+      }
+      if (report.moved_as_predicted.valid) {
+        report.observation = ObservationSource::kVetoMotion;
+        report.observed_px = x_t + report.moved_as_predicted.displacement_px;
+      } else if (report.local_motion.valid) {
+        report.observation = ObservationSource::kLocalMotion;
+        report.observed_px = x_t + report.local_motion.displacement_px;
+      } else {
+        report.reason = "no observation of x(t + dt): the body was not found and " + report.local_motion.reason;
+      }
+    }
+    if (report.observation != ObservationSource::kNone) {
+      report.observed_motion_px = report.observed_px - x_t;
+    }
+    if (have_jacobian && report.observation != ObservationSource::kNone) {
+      report.blocked = isBlockedTransition(report.predicted_motion_px, report.observed_motion_px, config_.blocked);
+      Transition transition;
+      transition.x = x_t;
+      transition.q = input.q_before;
+      transition.dq = input.dq_commanded;
+      // A model is created only for a blocked transition: an unexplained free one is a bad observation.
+      report.switching = switcher_.evaluate(transition, report.observed_px, report.blocked);
+      report.evaluated = report.switching.responsible >= 0;
+      report.reason = report.switching.reason;
+      report.responsible_model = report.switching.responsible;
+      if (report.responsible_model >= 0) {
+        report.responsible_name = switcher_.model(static_cast<std::size_t>(report.responsible_model)).name();
+      }
+      if (report.blocked && report.responsible_model > 0 && config_.learning) {
+        report.filtered = filterEmerged(input.after, report.emerged, *noise_, x_t, config_.filter);
+        for (int i : report.filtered.kept) {
+          if (memory_->add(CollisionFeature::fromFrame(input.after, i, input.q_before, input.dq_commanded, x_t))) {
+            report.memorised.push_back(i);
+          }
+        }
+        report.learned = true;
+      }
+    }
+  }
+
+  // Track x.
+  if (report.evaluated && report.blocked) {
+    tracked_ = report.body_before;
+  } else if (report.observation != ObservationSource::kNone) {
+    tracked_ = BodyEstimate{true, report.observed_px};
+  } else if (input.body_after.known) {
+    tracked_ = input.body_after;
+  } else {
+    tracked_ = BodyEstimate();
+  }
+  report.body_tracked = tracked_;
+  report.model_names = switcher_.modelNames();
+  report.memory_size = memory_->size();
+
+  RecognitionContext context;
+  context.body_known = tracked_.known;
+  context.body_px = tracked_.position_px;
+  for (const auto& recognizer : recognizers_)
+    report.recognitions.push_back(recognizer->recognize(input.after, context));
+
+  report.processing_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+}  // namespace collision
+}  // namespace visual_collision_learning

@@ -1,0 +1,115 @@
+#include "collision_conversions.h"
+
+#include <boost/make_shared.hpp>
+#include <cv_bridge/cv_bridge.h>
+#include <sensor_msgs/image_encodings.h>
+
+#include <cmath>
+
+namespace visual_collision_learning {
+
+void ImageBuffer::put(const sensor_msgs::ImageConstPtr& image) {
+  images_[image->header.stamp] = image;
+  while (images_.size() > capacity_) images_.erase(images_.begin());
+}
+
+sensor_msgs::ImageConstPtr ImageBuffer::get(const ros::Time& stamp) const {
+  auto it = images_.find(stamp);
+  return it == images_.end() ? nullptr : it->second;
+}
+
+collision::StepInput toStepInput(const vision::FeatureSet& before, const vision::FeatureSet& after,
+                                 const vision::StepInfo& step, const std::optional<collision::BodyReading>& body) {
+  collision::StepInput in;
+  in.before = before;
+  in.after = after;
+  if (body && body->found) {
+    in.body_after.known = true;
+    in.body_after.position_px = body->position_px;
+  }
+  in.q_before = step.q_before;
+  in.q_after = step.q_after;
+  in.dq_commanded = step.dq_commanded;
+  return in;
+}
+
+CollisionStatePtr toCollisionState(const collision::StepReport& r, const std_msgs::Header& header, std::uint32_t id) {
+  CollisionStatePtr m = boost::make_shared<CollisionState>();
+  m->header = header;
+  m->id = id;
+  m->assessed = r.evaluated;
+  m->model_names = r.model_names;
+  m->model_errors_px = r.switching.errors;
+  m->responsibilities = r.switching.responsibilities;
+  m->responsible_model = r.responsible_model < 0 ? 0u : static_cast<std::uint32_t>(r.responsible_model);
+  m->blocked = r.blocked;
+  m->predicted_motion_px = {r.predicted_motion_px.x(), r.predicted_motion_px.y()};
+  m->observed_motion_px = {r.observed_motion_px.x(), r.observed_motion_px.y()};
+  m->joints_moved = !r.joints_blocked;
+  m->body_position.x = r.body_tracked.known ? r.body_tracked.position_px.x() : std::nan("");
+  m->body_position.y = r.body_tracked.known ? r.body_tracked.position_px.y() : std::nan("");
+  m->emerged = static_cast<std::uint32_t>(r.emerged.size());
+  m->noise_filtered = static_cast<std::uint32_t>(r.filtered.dropped.size());
+  m->memorised = static_cast<std::uint32_t>(r.memorised.size());
+  m->memory_size = static_cast<std::uint32_t>(r.memory_size);
+  for (const collision::Recognition& rec : r.recognitions) {
+    m->recognizer_names.push_back(rec.recognizer);
+    m->recognizer_collision.push_back(rec.collision);
+  }
+  if (!r.recognitions.empty()) {
+    const collision::Recognition& first = r.recognitions.front();
+    m->recognizer = first.recognizer;
+    m->collision = first.collision;
+    for (const Eigen::Vector2d& p : first.positions_px) {
+      geometry_msgs::Point point;
+      point.x = p.x();
+      point.y = p.y();
+      m->collision_features.push_back(point);
+    }
+  }
+  m->processing_ms = r.processing_ms;
+  return m;
+}
+
+void MemoryMarkers::add(const vision::FeatureSet& frame, const std::vector<int>& indices,
+                        const sensor_msgs::Image& depth, const sensor_msgs::CameraInfo& info) {
+  const cv::Mat z = cv_bridge::toCvCopy(depth, sensor_msgs::image_encodings::TYPE_32FC1)->image;
+  const double fx = info.K[0], fy = info.K[4], cx = info.K[2], cy = info.K[5];
+  if (!(fx > 0 && fy > 0)) return;
+  frame_ = depth.header.frame_id;
+  for (int i : indices) {
+    if (i < 0 || static_cast<std::size_t>(i) >= frame.size()) continue;
+    const vision::Keypoint& k = frame.keypoints[static_cast<std::size_t>(i)];
+    const int u = static_cast<int>(std::lround(k.x)), v = static_cast<int>(std::lround(k.y));
+    if (u < 0 || v < 0 || u >= z.cols || v >= z.rows) continue;
+    const float d = z.at<float>(v, u);
+    if (!std::isfinite(d)) continue;
+    geometry_msgs::Point p;
+    p.x = (k.x - cx) / fx * d;
+    p.y = (k.y - cy) / fy * d;
+    p.z = d;
+    points_.push_back(p);
+  }
+}
+
+visualization_msgs::MarkerArrayPtr MemoryMarkers::message(const std_msgs::Header& header) const {
+  visualization_msgs::MarkerArrayPtr array = boost::make_shared<visualization_msgs::MarkerArray>();
+  visualization_msgs::Marker m;
+  m.header.stamp = header.stamp;
+  m.header.frame_id = frame_.empty() ? header.frame_id : frame_;
+  m.ns = "collision_features";
+  m.id = 0;
+  m.type = visualization_msgs::Marker::SPHERE_LIST;
+  m.action = visualization_msgs::Marker::ADD;
+  m.pose.orientation.w = 1.0;
+  m.scale.x = m.scale.y = m.scale.z = 0.006;
+  m.color.r = 1.0f;
+  m.color.g = 0.1f;
+  m.color.b = 0.1f;
+  m.color.a = 1.0f;
+  m.points = points_;
+  array->markers.push_back(m);
+  return array;
+}
+
+}  // namespace visual_collision_learning

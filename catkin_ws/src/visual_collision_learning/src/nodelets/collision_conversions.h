@@ -1,0 +1,53 @@
+#pragma once
+
+// The collision learner's messages: its StepInput from the paired frames, step and body; collision_state
+// from its StepReport; the memory's rviz markers from depth; a small buffer of images by stamp.
+
+#include "visual_collision_learning/CollisionState.h"
+#include "visual_collision_learning/collision/collision_learner.h"
+#include "visual_collision_learning/collision/step_assembler.h"
+
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <map>
+#include <optional>
+
+namespace visual_collision_learning {
+
+/// Keeps the last `capacity` images by stamp.
+class ImageBuffer {
+ public:
+  explicit ImageBuffer(std::size_t capacity) : capacity_(capacity) {}
+  void put(const sensor_msgs::ImageConstPtr& image);
+  /// nullptr when no image of that stamp is kept.
+  sensor_msgs::ImageConstPtr get(const ros::Time& stamp) const;
+
+ private:
+  std::size_t capacity_;
+  std::map<ros::Time, sensor_msgs::ImageConstPtr> images_;
+};
+
+/// The learner's input for one paired command: commanded dq, joint readings, the body observation if any.
+collision::StepInput toStepInput(const vision::FeatureSet& before, const vision::FeatureSet& after,
+                                 const vision::StepInfo& step, const std::optional<collision::BodyReading>& body);
+
+CollisionStatePtr toCollisionState(const collision::StepReport& report, const std_msgs::Header& header, std::uint32_t id);
+
+/// The memorised features as 3-D points (stereo depth at the keypoint, left optical frame), for rviz.
+class MemoryMarkers {
+ public:
+  /// Adds frame.keypoints[i] for each i, where the depth (32FC1 [m]) is finite; others are skipped.
+  void add(const vision::FeatureSet& frame, const std::vector<int>& indices, const sensor_msgs::Image& depth,
+           const sensor_msgs::CameraInfo& info);
+  /// One SPHERE_LIST in the depth image's frame.
+  visualization_msgs::MarkerArrayPtr message(const std_msgs::Header& header) const;
+  std::size_t size() const { return points_.size(); }
+
+ private:
+  std::vector<geometry_msgs::Point> points_;
+  std::string frame_;
+};
+
+}  // namespace visual_collision_learning

@@ -1,0 +1,199 @@
+// The collision learner (paper Sec. 3.3): for every command, the state-transition models' predictions of the
+// body against what was seen, the responsible model, and, when the static model takes over, the features
+// that emerged, memorised; every image is searched for memorised features. It reads features, steps, body
+// observations and the Jacobian grid only, so it runs on a real arm's camera and joint topics unchanged.
+#include "collision_conversions.h"
+#include "collision_params.h"
+#include "feature_conversions.h"
+#include "jacobian_conversions.h"
+#include "param_reader.h"
+
+#include "visual_collision_learning/BodyObservation.h"
+#include "visual_collision_learning/FeatureFrame.h"
+#include "visual_collision_learning/JacobianGrid.h"
+#include "visual_collision_learning/StepResult.h"
+#include "visual_collision_learning/collision/collision_debug_drawer.h"
+#include "visual_collision_learning/collision/step_assembler.h"
+
+#include <cv_bridge/cv_bridge.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <std_srvs/SetBool.h>
+
+#include <memory>
+#include <mutex>
+
+namespace visual_collision_learning {
+class CollisionLearnerNodelet : public nodelet::Nodelet {
+ public:
+  ~CollisionLearnerNodelet() override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    saveMemory();
+  }
+
+ private:
+  struct Frame {
+    FeatureFrameConstPtr msg;
+    vision::FeatureSet features;
+  };
+  void onInit() override;
+  void process();
+  bool onSetLearning(std_srvs::SetBool::Request& request, std_srvs::SetBool::Response& response);
+  void saveMemory();
+
+  // Subscriptions
+  ros::Subscriber features_sub_, step_sub_, body_sub_, grid_sub_, image_sub_, depth_sub_, info_sub_;
+  ros::ServiceServer set_learning_srv_;
+
+  // Publications
+  ros::Publisher state_pub_, debug_pub_, markers_pub_;
+
+  // Processing state
+  std::mutex mutex_;
+  collision::CollisionLearnerConfig config_;
+  std::unique_ptr<collision::CollisionLearner> learner_;
+  std::unique_ptr<collision::StepAssembler<Frame>> assembler_;
+  std::string noise_store_path_, memory_path_;
+  bool memory_dirty_ = false;
+  ImageBuffer images_{8}, depths_{8};
+  sensor_msgs::CameraInfoConstPtr info_;
+  MemoryMarkers markers_;
+};
+
+void CollisionLearnerNodelet::onInit() {
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  std::string load_path;
+  double max_probe_step = 0.2, stamp_tolerance = 0.0;
+  try {
+    ParamReader p = ParamReader::fromNodeHandle(pnh);
+    config_ = readCollisionLearnerConfig(p);
+    p.get("learning", config_.learning);
+    p.get("max_joint_step", max_probe_step);
+    if (!(max_probe_step > 0 && max_probe_step < 3.2)) throw ParamError(p.fullName("max_joint_step") + ": in (0, 3.2) rad");
+    p.get("stamp_tolerance", stamp_tolerance);
+    if (!(stamp_tolerance >= 0 && stamp_tolerance < 10)) throw ParamError(p.fullName("stamp_tolerance") + ": must be in [0, 10) s");
+    p.get("noise_store_path", noise_store_path_);
+    p.get("memory_path", memory_path_);
+    p.get("load_memory", load_path);
+    p.rejectUnknown();
+    learner_ = std::make_unique<collision::CollisionLearner>(config_, std::make_shared<jacobian::JacobianGrid>(),
+                                                             std::make_shared<vision::NoiseFeatureStore>());
+  } catch (const std::exception& e) {
+    NODELET_FATAL("invalid parameter %s", e.what());
+    throw;
+  }
+  try {
+    if (!load_path.empty()) learner_->loadMemory(load_path);
+  } catch (const std::exception& e) {
+    NODELET_ERROR("%s; starting with an empty memory (the file is left as it is)", e.what());
+    if (memory_path_ == load_path) memory_path_.clear();
+  }
+  assembler_ = std::make_unique<collision::StepAssembler<Frame>>(static_cast<std::int64_t>(stamp_tolerance * 1e9), 1e-6,
+                                                                  max_probe_step);
+  state_pub_ = nh.advertise<CollisionState>("collision_state", 50);
+  debug_pub_ = pnh.advertise<sensor_msgs::Image>("debug_image", 2);
+  markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+  set_learning_srv_ = pnh.advertiseService("set_learning", &CollisionLearnerNodelet::onSetLearning, this);
+  features_sub_ = nh.subscribe<FeatureFrame>("features", 20, [this](const FeatureFrameConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto frame = std::make_shared<Frame>(Frame{m, fromMessage(*m)});
+    assembler_->addFrame(static_cast<std::int64_t>(m->header.stamp.toNSec()), frame);
+    process();
+  });
+  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, [this](const StepResultConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (m->q_before.size() != 2 || m->q_after.size() != 2 || m->dq_commanded.size() != 2) {
+      NODELET_ERROR_THROTTLE(1.0, "arm/step %u does not carry 2 joints: ignored", m->id);
+      return;
+    }
+    assembler_->addStep(toStepInfo(*m));
+    process();
+  });
+  body_sub_ = nh.subscribe<BodyObservation>("body", 50, [this](const BodyObservationConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    assembler_->addBody({m->id, static_cast<bool>(m->found), Eigen::Vector2d(m->position.x, m->position.y)});
+    process();
+  });
+  grid_sub_ = nh.subscribe<JacobianGrid>("jacobian_grid", 1, [this](const JacobianGridConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    learner_->setJacobianGrid(std::make_shared<jacobian::JacobianGrid>(fromMessage(*m)));
+  });
+  // The image only to draw the debug image, depth and intrinsics only to place the memory's markers.
+  auto keep = [this](ImageBuffer& buffer) {
+    return [this, &buffer](const sensor_msgs::ImageConstPtr& m) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      buffer.put(m);
+    };
+  };
+  image_sub_ = nh.subscribe<sensor_msgs::Image>("stereo/left/image_raw", 4, keep(images_));
+  depth_sub_ = nh.subscribe<sensor_msgs::Image>("stereo/depth/image_raw", 4, keep(depths_));
+  info_sub_ = nh.subscribe<sensor_msgs::CameraInfo>("stereo/left/camera_info", 1, [this](const sensor_msgs::CameraInfoConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    info_ = m;
+  });
+  NODELET_INFO("collision learner ready: %zu recogniser(s), memory of %zu feature(s), learning %s",
+               config_.recognizers.size(), learner_->memory().size(), config_.learning ? "on" : "off");
+}
+
+bool CollisionLearnerNodelet::onSetLearning(std_srvs::SetBool::Request& request, std_srvs::SetBool::Response& response) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (request.data && !noise_store_path_.empty()) {
+    // The noise store is body acquisition's output: read it when learning starts, not at load.
+    try {
+      learner_->setNoiseStore(std::make_shared<vision::NoiseFeatureStore>(vision::NoiseFeatureStore::load(noise_store_path_)));
+    } catch (const std::exception& e) {
+      NODELET_WARN("%s: learning without the noise filter", e.what());
+    }
+  }
+  learner_->setLearning(request.data);
+  if (!request.data) saveMemory();
+  response.success = true;
+  response.message = std::string("learning ") + (request.data ? "on" : "off") + ", " +
+                     std::to_string(learner_->memory().size()) + " feature(s) memorised";
+  NODELET_INFO("%s", response.message.c_str());
+  return true;
+}
+
+void CollisionLearnerNodelet::process() {
+  for (const auto& d : assembler_->takeDropped()) NODELET_DEBUG("step %u not paired: %s", d.step.id, d.reason.c_str());
+  for (const auto& item : assembler_->takeReady()) {
+    collision::StepReport report;
+    try {
+      if (!item.probe) learner_->resetBodyPosition();  // repositioned: where the body is now is unknown
+      report = learner_->step(toStepInput(item.pair.before->features, item.pair.after->features, item.pair.step, item.body));
+    } catch (const std::exception& e) {
+      NODELET_ERROR_THROTTLE(1.0, "command %u: %s", item.pair.step.id, e.what());
+      continue;
+    }
+    const std_msgs::Header& header = item.pair.after->msg->header;
+    state_pub_.publish(CollisionStateConstPtr(toCollisionState(report, header, item.pair.step.id)));
+    memory_dirty_ = memory_dirty_ || !report.memorised.empty();
+    const sensor_msgs::ImageConstPtr depth = depths_.get(header.stamp), image = images_.get(header.stamp);
+    if (!report.memorised.empty() && depth && info_) {
+      markers_.add(item.pair.after->features, report.memorised, *depth, *info_);
+      markers_pub_.publish(visualization_msgs::MarkerArrayConstPtr(markers_.message(header)));
+    }
+    if (debug_pub_.getNumSubscribers() > 0 && image) {
+      const cv::Mat rgb = cv_bridge::toCvShare(image, "rgb8")->image;
+      const cv::Mat drawn = collision::drawCollisionDebugImage(rgb, item.pair.after->features, report);
+      debug_pub_.publish(cv_bridge::CvImage(header, "rgb8", drawn).toImageMsg());
+    }
+  }
+}
+
+void CollisionLearnerNodelet::saveMemory() {
+  if (!memory_dirty_ || memory_path_.empty() || !learner_) return;
+  try {
+    learner_->saveMemory(memory_path_);
+    memory_dirty_ = false;
+    NODELET_INFO("wrote %zu collision-relevant features to %s", learner_->memory().size(), memory_path_.c_str());
+  } catch (const std::exception& e) {
+    NODELET_ERROR("%s", e.what());
+  }
+}
+
+}  // namespace visual_collision_learning
+
+PLUGINLIB_EXPORT_CLASS(visual_collision_learning::CollisionLearnerNodelet, nodelet::Nodelet)

@@ -1,0 +1,51 @@
+#include "collision_params.h"
+
+namespace visual_collision_learning {
+
+collision::CollisionLearnerConfig readCollisionLearnerConfig(ParamReader& p) {
+  collision::CollisionLearnerConfig c;
+  ParamReader switcher = p.child("switcher");
+  switcher.get("sigma_px", c.switcher.sigma_px);
+  switcher.get("account_threshold_px", c.switcher.account_threshold_px);
+  switcher.get("max_models", c.switcher.max_models);
+  switcher.rejectUnknown();
+  ParamReader blocked = p.child("blocked");
+  blocked.get("min_expected_motion_px", c.blocked.min_expected_motion_px);
+  blocked.get("max_still_fraction", c.blocked.max_still_fraction);
+  blocked.get("still_px", c.blocked.still_px);
+  blocked.rejectUnknown();
+  ParamReader local = p.child("local_motion");
+  local.get("radius_px", c.local_motion.radius_px);
+  local.get("min_matches", c.local_motion.min_matches);
+  local.get("veto_min_matches", c.local_motion.veto_min_matches);
+  local.get("veto_fraction", c.local_motion.veto_fraction);
+  local.rejectUnknown();
+  ParamReader filter = p.child("filter");
+  filter.get("noise_distance", c.filter.noise_distance);
+  filter.get("spatial_gate", c.filter.spatial_gate);
+  filter.get("near_body_px", c.filter.near_body_px);
+  filter.get("min_size_px", c.filter.min_size_px);
+  filter.rejectUnknown();
+  ParamReader memory = p.child("memory");
+  memory.get("dedup_distance", c.memory.dedup_distance);
+  memory.get("dedup_px", c.memory.dedup_px);
+  memory.get("max_entries", c.memory.max_entries);
+  memory.rejectUnknown();
+  ParamReader paper = p.child("paper");
+  paper.get("match_distance", c.paper.match_distance);
+  paper.get("ratio", c.paper.ratio);
+  paper.get("min_matches", c.paper.min_matches);
+  paper.rejectUnknown();
+  ParamReader consistent = p.child("consistent");
+  consistent.get("match_distance", c.consistent.match_distance);
+  consistent.get("ratio", c.consistent.ratio);
+  consistent.get("near_body_px", c.consistent.near_body_px);
+  consistent.get("max_size_ratio", c.consistent.max_size_ratio);
+  consistent.get("min_matches", c.consistent.min_matches);
+  consistent.rejectUnknown();
+  p.get("recognizers", c.recognizers);
+  c.validate();
+  return c;
+}
+
+}  // namespace visual_collision_learning

@@ -1,0 +1,365 @@
+#include "visual_collision_learning/collision/collision_learner.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace collision = visual_collision_learning::collision;
+namespace vision = visual_collision_learning::vision;
+namespace jac = visual_collision_learning::jacobian;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A keypoint of size 4 px at (x, y) with descriptor 200 e_dimension: distinct dimensions are 282.8 apart.
+struct P {
+  double x, y;
+  int dimension;
+};
+
+vision::FeatureSet frame(const std::vector<P>& points) {
+  vision::FeatureSet f;
+  f.descriptors = cv::Mat::zeros(static_cast<int>(points.size()), vision::kDescriptorSize, CV_32F);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    vision::Keypoint k;
+    k.x = static_cast<float>(points[i].x);
+    k.y = static_cast<float>(points[i].y);
+    k.size = 4.0f;
+    f.keypoints.push_back(k);
+    f.descriptors.at<float>(static_cast<int>(i), points[i].dimension) = 200.0f;
+  }
+  return f;
+}
+
+std::vector<P> operator+(std::vector<P> a, const std::vector<P>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+std::vector<P> shifted(std::vector<P> points, double dx, double dy) {
+  for (P& p : points) {
+    p.x += dx;
+    p.y += dy;
+  }
+  return points;
+}
+
+/// Static scene far from the arm: e100..e104.
+const std::vector<P> kBackground{{300, 300, 100}, {320, 300, 101}, {340, 300, 102}, {360, 300, 103}, {380, 300, 104}};
+/// The arm around its body position (100, 100): e10..e13.
+const std::vector<P> kArm{{95, 100, 10}, {100, 95, 11}, {105, 100, 12}, {100, 105, 13}};
+/// What appears at the contact, the arm at (110, 100): three obstacle features near it (e20..e22), one noise
+/// feature near it (e50, in the noise store), one feature far away (e23).
+const std::vector<P> kContact{{115, 105, 20}, {105, 94, 21}, {118, 96, 22}};
+const std::vector<P> kNoiseNearArm{{112, 108, 50}};
+const std::vector<P> kFarAway{{400, 50, 23}};
+
+/// J = 100 I px/rad everywhere: dq = (0.1, 0) rad should move the body by (10, 0) px.
+std::shared_ptr<const jac::JacobianGrid> uniformGrid() {
+  auto grid = std::make_shared<jac::JacobianGrid>();
+  for (int i = 0; i < grid->spec().n1; ++i) {
+    for (int j = 0; j < grid->spec().n2; ++j) {
+      jac::JacobianCell c;
+      c.valid = true;
+      c.J = 100.0 * Eigen::Matrix2d::Identity();
+      grid->setCell(i, j, c);
+    }
+  }
+  return grid;
+}
+
+std::shared_ptr<const vision::NoiseFeatureStore> noiseStore() {
+  auto store = std::make_shared<vision::NoiseFeatureStore>();
+  store->add(frame({{0, 0, 50}}), {0});
+  return store;
+}
+
+collision::StepInput input(const std::vector<P>& before, const std::vector<P>& after, Eigen::Vector2d dq) {
+  collision::StepInput in;
+  in.before = frame(before);
+  in.after = frame(after);
+  in.q_before = Eigen::Vector2d(0.3, 1.5);
+  in.dq_commanded = dq;
+  in.q_after = in.q_before + dq;
+  return in;
+}
+
+collision::BodyEstimate at(double x, double y) { return collision::BodyEstimate{true, Eigen::Vector2d(x, y)}; }
+
+std::vector<int> indicesOf(const vision::FeatureSet& f, const std::vector<int>& dimensions) {
+  std::vector<int> out;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    for (int d : dimensions) {
+      if (f.descriptors.at<float>(static_cast<int>(i), d) != 0.0f) out.push_back(static_cast<int>(i));
+    }
+  }
+  return out;
+}
+
+const collision::Recognition& recognition(const collision::StepReport& r, const std::string& name) {
+  for (const auto& rec : r.recognitions) {
+    if (rec.recognizer == name) return rec;
+  }
+  static const collision::Recognition none;
+  ADD_FAILURE() << "no recognition by " << name;
+  return none;
+}
+
+}  // namespace
+
+TEST(CollisionLearner, FreeStepThenBlockedStepsThenRecognition) {
+  collision::CollisionLearner learner(collision::CollisionLearnerConfig(), uniformGrid(), noiseStore());
+  ASSERT_EQ(learner.switcher().modelCount(), 1u);
+
+  // 1. Free: the arm moves by (10, 0) as predicted; the body detector finds it at (110, 100).
+  collision::StepInput free = input(kBackground + kArm, kBackground + shifted(kArm, 10, 0), {0.1, 0.0});
+  free.body_before = at(100, 100);
+  free.body_after = at(110, 100);
+  const collision::StepReport r1 = learner.step(free);
+  ASSERT_TRUE(r1.evaluated) << r1.reason;
+  EXPECT_EQ(r1.responsible_model, 0);
+  EXPECT_EQ(r1.responsible_name, "jacobian");
+  EXPECT_FALSE(r1.blocked);
+  EXPECT_FALSE(r1.switching.created);
+  EXPECT_NEAR(r1.switching.errors[0], 0.0, 1e-9);
+  EXPECT_NEAR(r1.predicted_motion_px.x(), 10.0, 1e-9);
+  EXPECT_EQ(r1.observation, collision::ObservationSource::kBodyDetector);
+  EXPECT_TRUE(r1.emerged.empty());
+  EXPECT_FALSE(r1.learned);
+  EXPECT_EQ(r1.model_names, (std::vector<std::string>{"jacobian"}));
+  EXPECT_EQ(r1.body_tracked.position_px, Eigen::Vector2d(110, 100));
+  ASSERT_EQ(r1.recognitions.size(), 2u);
+  EXPECT_EQ(r1.recognitions[0].recognizer, "paper");
+  EXPECT_EQ(r1.recognitions[1].recognizer, "consistent");
+  for (const auto& rec : r1.recognitions) {
+    EXPECT_FALSE(rec.collision);
+    EXPECT_NE(rec.reason.find("memory is empty"), std::string::npos) << rec.reason;
+  }
+
+  // 2. Blocked: the same command, the arm stays at (110, 100); new features appear. No body found (nothing moved):
+  //    x(t) is the tracked one, x(t + dt) - x(t) the median motion (0) of the matches around it.
+  const std::vector<P> contact_frame = kBackground + shifted(kArm, 10, 0) + kContact + kNoiseNearArm + kFarAway;
+  collision::StepInput blocked = input(kBackground + shifted(kArm, 10, 0), contact_frame, {0.1, 0.0});
+  blocked.q_after = blocked.q_before;  // the joints did not move (reported beside, not used)
+  const collision::StepReport r2 = learner.step(blocked);
+  ASSERT_TRUE(r2.evaluated) << r2.reason;
+  EXPECT_EQ(r2.body_before.position_px, Eigen::Vector2d(110, 100));
+  EXPECT_EQ(r2.observation, collision::ObservationSource::kLocalMotion);
+  EXPECT_EQ(r2.local_motion.count, 4);
+  EXPECT_EQ(r2.observed_motion_px, Eigen::Vector2d(0, 0));
+  EXPECT_TRUE(r2.blocked);
+  EXPECT_TRUE(r2.joints_blocked);
+  EXPECT_TRUE(r2.switching.created);
+  EXPECT_EQ(r2.responsible_model, 1);
+  EXPECT_EQ(r2.responsible_name, "static");
+  EXPECT_EQ(r2.model_names, (std::vector<std::string>{"jacobian", "static"}));
+  const vision::FeatureSet after2 = frame(contact_frame);
+  EXPECT_EQ(r2.emerged, indicesOf(after2, {20, 21, 22, 50, 23}));
+  EXPECT_TRUE(r2.learned);
+  EXPECT_EQ(r2.filtered.kept, indicesOf(after2, {20, 21, 22}));
+  ASSERT_EQ(r2.filtered.dropped.size(), 2u);
+  EXPECT_EQ(r2.filtered.dropped[0].index, indicesOf(after2, {50})[0]);
+  EXPECT_EQ(r2.filtered.dropped[0].reason, collision::DropReason::kNoise);
+  EXPECT_EQ(r2.filtered.dropped[1].index, indicesOf(after2, {23})[0]);
+  EXPECT_EQ(r2.filtered.dropped[1].reason, collision::DropReason::kFarFromBody);
+  EXPECT_EQ(r2.memorised, indicesOf(after2, {20, 21, 22}));
+  EXPECT_EQ(r2.memory_size, 3u);
+  ASSERT_EQ(learner.memory().size(), 3u);
+  EXPECT_EQ(learner.memory().entry(0).body_px, Eigen::Vector2d(110, 100));
+  EXPECT_EQ(learner.memory().entry(0).dq, Eigen::Vector2d(0.1, 0.0));
+  EXPECT_EQ(r2.body_tracked.position_px, Eigen::Vector2d(110, 100));  // a blocked step keeps x
+  // The contact frame itself is recognised by both.
+  EXPECT_TRUE(recognition(r2, "paper").collision) << recognition(r2, "paper").reason;
+  EXPECT_TRUE(recognition(r2, "consistent").collision) << recognition(r2, "consistent").reason;
+
+  // 3. Blocked again: the static model accounts, nothing new is created or memorised (duplicates).
+  const collision::StepReport r3 = learner.step(input(contact_frame, contact_frame, {0.1, 0.0}));
+  ASSERT_TRUE(r3.evaluated) << r3.reason;
+  EXPECT_TRUE(r3.blocked);
+  EXPECT_FALSE(r3.switching.created);
+  EXPECT_EQ(r3.responsible_model, 1);
+  EXPECT_EQ(learner.switcher().modelCount(), 2u);
+  EXPECT_TRUE(r3.emerged.empty());
+  EXPECT_TRUE(r3.memorised.empty());
+  EXPECT_EQ(r3.memory_size, 3u);
+
+  // 4. Later, a free step upwards with the obstacle's features in view near the arm: recognised.
+  const std::vector<P> later = kBackground + shifted(kArm, 10, -10) + kContact;
+  collision::StepInput up = input(contact_frame, later, {0.0, -0.1});
+  up.body_after = at(110, 90);
+  const collision::StepReport r4 = learner.step(up);
+  EXPECT_EQ(r4.responsible_model, 0);
+  EXPECT_FALSE(r4.blocked);
+  EXPECT_FALSE(r4.learned);
+  const collision::Recognition& paper4 = recognition(r4, "paper");
+  const collision::Recognition& consistent4 = recognition(r4, "consistent");
+  EXPECT_TRUE(paper4.collision) << paper4.reason;
+  EXPECT_TRUE(consistent4.collision) << consistent4.reason;
+  EXPECT_EQ(consistent4.feature_indices, indicesOf(frame(later), {20, 21, 22}));
+  EXPECT_EQ(consistent4.memory_indices, (std::vector<int>{0, 1, 2}));
+
+  // 5. A frame without them: nothing.
+  collision::StepInput plain = input(later, kBackground + shifted(kArm, 10, -20), {0.0, -0.1});
+  plain.body_after = at(110, 80);
+  const collision::StepReport r5 = learner.step(plain);
+  for (const auto& rec : r5.recognitions) EXPECT_FALSE(rec.collision) << rec.recognizer << ": " << rec.reason;
+}
+
+TEST(CollisionLearner, TheVetoKeepsAFreeStepWithAStaticBackgroundFromLookingBlocked) {
+  // Five static background keypoints around the body outnumber the four arm keypoints that moved by (10, 0): the
+  // median motion around x(t) is 0.
+  const std::vector<P> around{{88, 88, 30}, {112, 88, 31}, {88, 112, 32}, {112, 112, 33}, {100, 120, 34}};
+  collision::StepInput free = input(around + kArm, around + shifted(kArm, 10, 0), {0.1, 0.0});
+  free.body_before = at(100, 100);  // no body_after: the detector missed it
+
+  collision::CollisionLearner with_veto(collision::CollisionLearnerConfig(), uniformGrid(), noiseStore());
+  const collision::StepReport r = with_veto.step(free);
+  EXPECT_TRUE(r.local_motion.valid);
+  EXPECT_EQ(r.local_motion.count, 9);
+  EXPECT_NEAR(r.local_motion.displacement_px.x(), 0.0, 1e-9);
+  EXPECT_TRUE(r.moved_as_predicted.valid);
+  EXPECT_EQ(r.moved_as_predicted.count, 4);
+  EXPECT_EQ(r.observation, collision::ObservationSource::kVetoMotion);
+  EXPECT_FALSE(r.blocked);
+  EXPECT_EQ(r.responsible_model, 0);
+  EXPECT_EQ(with_veto.switcher().modelCount(), 1u);
+  EXPECT_EQ(r.body_tracked.position_px, Eigen::Vector2d(110, 100));
+
+  collision::CollisionLearnerConfig off;
+  off.local_motion.veto_min_matches = 0;
+  collision::CollisionLearner without(off, uniformGrid(), noiseStore());
+  const collision::StepReport w = without.step(free);
+  EXPECT_TRUE(w.blocked);  // the false contact the veto prevents
+  EXPECT_EQ(w.responsible_model, 1);
+}
+
+TEST(CollisionLearner, RecognitionOnlyRunsLoadTheMemoryAndNeverChangeIt) {
+  char tmpl[] = "/tmp/collision_learner_test.XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  const fs::path dir = tmpl;
+  const std::string path = (dir / collision::kCollisionFeatureFileName).string();
+
+  const std::vector<P> contact_frame = kBackground + shifted(kArm, 10, 0) + kContact;
+  {
+    collision::CollisionLearner learner(collision::CollisionLearnerConfig(), uniformGrid(), noiseStore());
+    collision::StepInput blocked = input(kBackground + shifted(kArm, 10, 0), contact_frame, {0.1, 0.0});
+    blocked.body_before = at(110, 100);
+    ASSERT_EQ(learner.step(blocked).memorised.size(), 3u);
+    learner.saveMemory(path);
+  }
+  collision::CollisionLearnerConfig config;
+  config.learning = false;
+  config.recognizers = {"consistent"};
+  collision::CollisionLearner learner(config, uniformGrid(), noiseStore());
+  learner.loadMemory(path);
+  ASSERT_EQ(learner.memory().size(), 3u);
+  // A blocked step with new features: recognised, not memorised.
+  collision::StepInput blocked = input(kBackground + shifted(kArm, 10, 0), contact_frame + kFarAway, {0.1, 0.0});
+  blocked.body_before = at(110, 100);
+  const collision::StepReport r = learner.step(blocked);
+  EXPECT_TRUE(r.blocked);
+  EXPECT_FALSE(r.learned);
+  EXPECT_TRUE(r.memorised.empty());
+  EXPECT_EQ(learner.memory().size(), 3u);
+  ASSERT_EQ(r.recognitions.size(), 1u);
+  EXPECT_TRUE(r.recognitions[0].collision) << r.recognitions[0].reason;
+  EXPECT_THROW(learner.loadMemory((dir / "missing.yml").string()), collision::CollisionMemoryFileError);
+  EXPECT_EQ(learner.memory().size(), 3u);
+  fs::remove_all(dir);
+}
+
+TEST(CollisionLearner, GivenMatchesAreUsedAndCheckedBeforeAnythingChanges) {
+  collision::CollisionLearner learner(collision::CollisionLearnerConfig(), uniformGrid(), noiseStore());
+  collision::StepInput free = input(kBackground + kArm, kBackground + shifted(kArm, 10, 0), {0.1, 0.0});
+  free.body_before = at(100, 100);
+  free.body_after = at(110, 100);
+  // The caller's matches (here: none at all), used as given: every after keypoint is then "emerged".
+  free.matches = vision::MatchResult();
+  for (int j = 0; j < 9; ++j) free.matches->unmatched_after.push_back(j);
+  EXPECT_EQ(learner.step(free).emerged.size(), 9u);
+  EXPECT_EQ(learner.bodyPosition().position_px, Eigen::Vector2d(110, 100));
+
+  collision::StepInput bad = free;
+  bad.body_before = at(300, 300);
+  bad.body_after = at(310, 300);
+  bad.matches->matches.push_back(vision::Match{0, 42, 0.0f});
+  EXPECT_THROW(learner.step(bad), std::invalid_argument);
+  bad = free;
+  bad.q_before.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(learner.step(bad), std::invalid_argument);
+  bad = free;
+  bad.body_after = at(std::numeric_limits<double>::infinity(), 0);
+  EXPECT_THROW(learner.step(bad), std::invalid_argument);
+  bad = free;
+  bad.after.descriptors = cv::Mat::zeros(2, vision::kDescriptorSize, CV_32F);
+  EXPECT_THROW(learner.step(bad), std::invalid_argument);
+  EXPECT_EQ(learner.bodyPosition().position_px, Eigen::Vector2d(110, 100));  // unchanged
+}
+
+TEST(CollisionLearner, WithoutJacobianOrBodyNothingIsEvaluated) {
+  collision::CollisionLearner learner(collision::CollisionLearnerConfig(), std::make_shared<jac::JacobianGrid>(),
+                                      noiseStore());
+  collision::StepInput step = input(kBackground + kArm, kBackground + shifted(kArm, 10, 0), {0.1, 0.0});
+  step.body_before = at(100, 100);
+  step.body_after = at(110, 100);
+  const collision::StepReport r = learner.step(step);
+  EXPECT_FALSE(r.evaluated);
+  EXPECT_NE(r.reason.find("no valid cell"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.responsible_model, -1);
+  EXPECT_EQ(r.body_tracked.position_px, Eigen::Vector2d(110, 100));  // still tracked
+
+  learner.setJacobianGrid(uniformGrid());
+  learner.resetBodyPosition();
+  step.body_before = collision::BodyEstimate();
+  const collision::StepReport unknown = learner.step(step);
+  EXPECT_FALSE(unknown.evaluated);
+  EXPECT_NE(unknown.reason.find("x(t) unknown"), std::string::npos) << unknown.reason;
+  EXPECT_TRUE(learner.bodyPosition().known);  // the body found after the step
+  EXPECT_TRUE(learner.step(step).evaluated);  // now x(t) is the tracked one
+}
+
+TEST(CollisionLearnerConfig, ValidationNamesTheField) {
+  auto field = [](const collision::CollisionLearnerConfig& c) {
+    try {
+      c.validate();
+    } catch (const collision::ConfigError& e) {
+      return e.parameter();
+    }
+    return std::string("(accepted)");
+  };
+  collision::CollisionLearnerConfig c;
+  EXPECT_EQ(field(c), "(accepted)");
+  c.switcher.sigma_px = -1.0;
+  EXPECT_EQ(field(c), "collision.switcher.sigma_px");
+  c = collision::CollisionLearnerConfig();
+  c.local_motion.veto_fraction = 0.0;
+  EXPECT_EQ(field(c), "collision.local_motion.veto_fraction");
+  c = collision::CollisionLearnerConfig();
+  c.local_motion.radius_px = 0.0;
+  EXPECT_EQ(field(c), "collision.local_motion.radius_px");
+  c = collision::CollisionLearnerConfig();
+  c.memory.max_entries = -3;
+  EXPECT_EQ(field(c), "collision.memory.max_entries");
+  c = collision::CollisionLearnerConfig();
+  c.recognizers = {"paper", "oracle"};
+  EXPECT_EQ(field(c), "collision.recognizers");
+  c.recognizers = {"paper", "paper"};
+  EXPECT_EQ(field(c), "collision.recognizers");
+  c = collision::CollisionLearnerConfig();
+  c.matching.ratio = 2.0;
+  EXPECT_EQ(field(c), "collision.matching.ratio");
+  try {
+    c.validate();
+  } catch (const collision::ConfigError& e) {
+    EXPECT_STREQ(e.what(), "collision.matching.ratio: must be in (0, 1], got 2");
+  }
+  EXPECT_THROW(collision::CollisionLearner(c, uniformGrid(), noiseStore()), collision::ConfigError);
+  EXPECT_THROW(collision::CollisionLearner(collision::CollisionLearnerConfig(), nullptr, noiseStore()),
+               std::invalid_argument);
+  EXPECT_THROW(collision::CollisionLearner(collision::CollisionLearnerConfig(), uniformGrid(), nullptr),
+               std::invalid_argument);
+}
