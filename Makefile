@@ -31,7 +31,7 @@ demo: build
 	@mkdir -p $(RESULTS)
 	@$(DEVEL) export ROS_MASTER_URI=http://localhost:$(ROS_PORT); \
 	  roslaunch -p $(ROS_PORT) $(PKG) experiment.launch results_dir:=$(RESULTS) 2>&1 | \
-	  grep --line-buffered -E '\[(body_acquisition|jacobian_learning|jacobian_estimator|evaluator)\]|ready|FATAL|ERROR|WARN|wrote' || true
+	  grep --line-buffered -E '\[(body_acquisition|jacobian_learning|jacobian_estimator|collision_learning|evaluator)\]|phase [0-9]|ready|learning (on|off)|FATAL|ERROR|WARN|wrote' || true
 	@test -s $(RESULTS)/report.md || { echo "demo: no report written to $(RESULTS): see the log above"; exit 1; }
 	@echo; cat $(RESULTS)/report.md
 

@@ -103,7 +103,9 @@ add_library(${PROJECT_NAME}_nodelets
 add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 target_link_libraries(${PROJECT_NAME}_nodelets ${VCL_CORE_LIBRARIES} ${catkin_LIBRARIES})
 
-install(TARGETS ${VCL_CORE_LIBRARIES} ${PROJECT_NAME}_nodelets
+set(VCL_INSTALL_TARGETS ${VCL_CORE_LIBRARIES} ${PROJECT_NAME}_nodelets)
+list(SORT VCL_INSTALL_TARGETS)
+install(TARGETS ${VCL_INSTALL_TARGETS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -147,6 +149,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/stereo_image_proc.test)
   add_rostest(test/rostest/body_detection.test)
   add_rostest(test/rostest/jacobian_sweep.test)
+  add_rostest(test/rostest/collision_learning.test)
 
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
 endif()

@@ -29,7 +29,7 @@ experiment_driver:
     max_pushes: 8
     test_images: 294          # per place, as Table 1
     test_approaches: 21       # approaches that end in contact (Table 1 had 21 collision images)
-    near: [0.009, 0.26]       # the other test postures: 0.5..15 deg back in q2 from the touch posture [rad]
+    near: [0.07, 0.26]        # the other test postures: 4..15 deg back in q2 from the touch posture [rad]
     timeout: 10.0             # wait for collision_state [s]
 
 jacobian_estimator:

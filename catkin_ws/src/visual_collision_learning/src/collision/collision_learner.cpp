@@ -170,7 +170,6 @@ StepReport CollisionLearner::step(const StepInput& input) {
   report.measured_dq = input.q_after - input.q_before;
   report.joints_blocked =
       input.dq_commanded.norm() > 0.0 && report.measured_dq.norm() < 0.5 * input.dq_commanded.norm();
-  report.emerged = emergedFeatures(input.after, matches);
   report.body_before = input.body_before.known ? input.body_before : tracked_;
 
   bool have_jacobian = false;
@@ -225,14 +224,28 @@ StepReport CollisionLearner::step(const StepInput& input) {
       if (report.responsible_model >= 0) {
         report.responsible_name = switcher_.model(static_cast<std::size_t>(report.responsible_model)).name();
       }
-      if (report.blocked && report.responsible_model > 0 && config_.learning) {
-        report.filtered = filterEmerged(input.after, report.emerged, *noise_, x_t, config_.filter);
-        for (int i : report.filtered.kept) {
-          if (memory_->add(CollisionFeature::fromFrame(input.after, i, input.q_before, input.dq_commanded, x_t))) {
-            report.memorised.push_back(i);
-          }
-        }
-        report.learned = true;
+      // Memorised below, once the emerged features are known.
+      report.learned = report.blocked && report.responsible_model > 0 && config_.learning;
+    }
+  }
+
+  // What emerged: against this step's before frame if the body moved in it, else against the before frame of the
+  // last step in which it did (the paper's "features that emerge in this new transition for the first time").
+  const bool moved = report.observation != ObservationSource::kNone &&
+                     report.observed_motion_px.norm() >= config_.blocked.still_px;
+  if (moved || !last_moving_before_ || report.observation == ObservationSource::kNone) {
+    report.emerged = emergedFeatures(input.after, matches);
+  } else {
+    report.emerged = emergedFeatures(input.after, matcher_.match(*last_moving_before_, input.after));
+    report.emerged_since_earlier_frame = true;
+  }
+  if (moved) last_moving_before_ = input.before;
+  if (report.learned) {
+    report.filtered = filterEmerged(input.after, report.emerged, *noise_, report.body_before.position_px, config_.filter);
+    for (int i : report.filtered.kept) {
+      if (memory_->add(CollisionFeature::fromFrame(input.after, i, input.q_before, input.dq_commanded,
+                                                   report.body_before.position_px))) {
+        report.memorised.push_back(i);
       }
     }
   }

@@ -176,14 +176,17 @@ TEST(CollisionLearner, FreeStepThenBlockedStepsThenRecognition) {
   EXPECT_TRUE(recognition(r2, "paper").collision) << recognition(r2, "paper").reason;
   EXPECT_TRUE(recognition(r2, "consistent").collision) << recognition(r2, "consistent").reason;
 
-  // 3. Blocked again: the static model accounts, nothing new is created or memorised (duplicates).
+  // 3. Blocked again: the static model accounts, nothing new is created. The image is the one before it, so what
+  //    emerged is taken against the before frame of the last move (step 1's): the contact's features again,
+  //    already memorised (duplicates).
   const collision::StepReport r3 = learner.step(input(contact_frame, contact_frame, {0.1, 0.0}));
   ASSERT_TRUE(r3.evaluated) << r3.reason;
   EXPECT_TRUE(r3.blocked);
   EXPECT_FALSE(r3.switching.created);
   EXPECT_EQ(r3.responsible_model, 1);
   EXPECT_EQ(learner.switcher().modelCount(), 2u);
-  EXPECT_TRUE(r3.emerged.empty());
+  EXPECT_TRUE(r3.emerged_since_earlier_frame);
+  EXPECT_FALSE(r3.emerged.empty());
   EXPECT_TRUE(r3.memorised.empty());
   EXPECT_EQ(r3.memory_size, 3u);
 
@@ -207,6 +210,42 @@ TEST(CollisionLearner, FreeStepThenBlockedStepsThenRecognition) {
   plain.body_after = at(110, 80);
   const collision::StepReport r5 = learner.step(plain);
   for (const auto& rec : r5.recognitions) EXPECT_FALSE(rec.collision) << rec.recognizer << ": " << rec.reason;
+}
+
+// With a simulator that stops at the contact, the contact image comes with a partial move the Jacobian model
+// still accounts for; the next push cannot move at all and shows the same image again. What it memorises
+// must be what emerged with the move into contact, not nothing.
+TEST(CollisionLearner, APushThatCannotMoveLearnsWhatEmergedWithTheMoveIntoContact) {
+  collision::CollisionLearner learner(collision::CollisionLearnerConfig(), uniformGrid(), noiseStore());
+  // 1. Free move to (110, 100).
+  collision::StepInput free = input(kBackground + kArm, kBackground + shifted(kArm, 10, 0), {0.1, 0.0});
+  free.body_before = at(100, 100);
+  free.body_after = at(110, 100);
+  ASSERT_FALSE(learner.step(free).blocked);
+  // 2. A move of 8 of the 10 px predicted, into contact: the contact's features appear; not blocked (80 %).
+  const std::vector<P> contact_frame = kBackground + shifted(kArm, 18, 0) + shifted(kContact, 8, 0);
+  collision::StepInput partial = input(kBackground + shifted(kArm, 10, 0), contact_frame, {0.1, 0.0});
+  partial.body_after = at(118, 100);
+  const collision::StepReport r2 = learner.step(partial);
+  ASSERT_TRUE(r2.evaluated) << r2.reason;
+  EXPECT_FALSE(r2.blocked);
+  EXPECT_FALSE(r2.learned);
+  // 3. The next push cannot move: the same image. Blocked, the static model is created and takes over, and
+  //    the contact's features (against step 2's before frame) are memorised.
+  const collision::StepReport r3 = learner.step(input(contact_frame, contact_frame, {0.1, 0.0}));
+  ASSERT_TRUE(r3.evaluated) << r3.reason;
+  EXPECT_TRUE(r3.blocked);
+  EXPECT_EQ(r3.responsible_model, 1);
+  EXPECT_TRUE(r3.emerged_since_earlier_frame);
+  const vision::FeatureSet after3 = frame(contact_frame);
+  EXPECT_EQ(r3.memorised, indicesOf(after3, {20, 21, 22}));
+  // After a repositioning (resetBodyPosition) no earlier frame is used.
+  learner.resetBodyPosition();
+  collision::StepInput again = input(contact_frame, contact_frame, {0.1, 0.0});
+  again.body_before = at(118, 100);
+  const collision::StepReport r4 = learner.step(again);
+  EXPECT_FALSE(r4.emerged_since_earlier_frame);
+  EXPECT_TRUE(r4.emerged.empty());
 }
 
 TEST(CollisionLearner, TheVetoKeepsAFreeStepWithAStaticBackgroundFromLookingBlocked) {

@@ -126,7 +126,11 @@ struct StepReport {
   bool joints_blocked = false;
 
   // Features (indices into the after frame).
-  std::vector<int> emerged;      ///< unmatched after-keypoints
+  /// After-keypoints unmatched in the frame before the transition into the present state: this step's before
+  /// frame when the body moved in it, else the before frame of the last step in which it moved (a push that
+  /// cannot move shows the image before it again; what emerged came with the move into contact).
+  std::vector<int> emerged;
+  bool emerged_since_earlier_frame = false;  ///< emerged was taken against an earlier frame than this step's before
   EmergedFilterResult filtered;  ///< emerged split into kept / dropped (only computed on a learning step)
   std::vector<int> memorised;    ///< kept features actually added (not duplicates)
   bool learned = false;          ///< this step memorised (blocked, static model responsible, learning on)
@@ -189,7 +193,10 @@ class CollisionLearner {
   /// The tracked body position x.
   const BodyEstimate& bodyPosition() const { return tracked_; }
   /// Forgets the tracked body position (e.g. after the arm was repositioned without observation).
-  void resetBodyPosition() { tracked_ = BodyEstimate(); }
+  void resetBodyPosition() {
+    tracked_ = BodyEstimate();
+    last_moving_before_.reset();
+  }
   /// The models so far (model 0: Jacobian, model 1 once created: static).
   const ModelSwitcher& switcher() const { return switcher_; }
   /// The validated configuration.
@@ -204,6 +211,9 @@ class CollisionLearner {
   ModelSwitcher switcher_;
   std::vector<std::unique_ptr<CollisionRecognizer>> recognizers_;
   BodyEstimate tracked_;
+  /// The before frame of the last transition in which the body moved: a push that cannot move at all shows the
+  /// same image as the one before it, so what emerged "in this new transition" is seen against this frame.
+  std::optional<vision::FeatureSet> last_moving_before_;
 };
 
 }  // namespace collision
