@@ -99,6 +99,7 @@ collision_learner:            # paper Sec. 3.3: switched state-transition models
     spatial_gate: true        # and kept only near the body, where a contact happens
     near_body_px: 80.0
     min_size_px: 0.0
+    body_distance: 150.0      # and dropped when this close to a feature seen on the freely moving body (ours)
   memory:
     dedup_distance: 100.0
     dedup_px: 3.0

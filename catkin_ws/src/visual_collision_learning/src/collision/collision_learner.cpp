@@ -113,6 +113,18 @@ std::string toString(ObservationSource source) {
   return "unknown";
 }
 
+namespace {
+
+vision::NoiseStoreLimits bodyFeatureLimits() {
+  vision::NoiseStoreLimits limits;
+  limits.dedup_px = 2.0;
+  limits.dedup_distance = 150.0;
+  limits.max_entries = 20000;
+  return limits;
+}
+
+}  // namespace
+
 CollisionLearner::CollisionLearner(const CollisionLearnerConfig& config,
                                    std::shared_ptr<const jacobian::JacobianGrid> grid,
                                    std::shared_ptr<const vision::NoiseFeatureStore> noise)
@@ -121,7 +133,8 @@ CollisionLearner::CollisionLearner(const CollisionLearnerConfig& config,
       noise_(nonNull(std::move(noise), "noise feature store")),
       memory_(std::make_shared<CollisionFeatureMemory>(config_.memory)),
       matcher_(config_.matching),
-      switcher_(jacobianOnly(grid_), &makeStaticModel, config_.switcher) {
+      switcher_(jacobianOnly(grid_), &makeStaticModel, config_.switcher),
+      body_features_(bodyFeatureLimits()) {
   for (const std::string& name : config_.recognizers) {
     recognizers_.push_back(makeCollisionRecognizer(name, memory_, config_.paper, config_.consistent));
   }
@@ -134,6 +147,10 @@ void CollisionLearner::setJacobianGrid(std::shared_ptr<const jacobian::JacobianG
 
 void CollisionLearner::setNoiseStore(std::shared_ptr<const vision::NoiseFeatureStore> noise) {
   noise_ = nonNull(std::move(noise), "noise feature store");
+}
+
+void CollisionLearner::addBodyFeatures(const vision::FeatureSet& after, const std::vector<int>& members) {
+  body_features_.add(after, members);
 }
 
 void CollisionLearner::loadMemory(const std::string& path) {
@@ -241,7 +258,8 @@ StepReport CollisionLearner::step(const StepInput& input) {
   }
   if (moved) last_moving_before_ = input.before;
   if (report.learned) {
-    report.filtered = filterEmerged(input.after, report.emerged, *noise_, report.body_before.position_px, config_.filter);
+    report.filtered =
+        filterEmerged(input.after, report.emerged, *noise_, report.body_before.position_px, config_.filter, &body_features_);
     for (int i : report.filtered.kept) {
       if (memory_->add(CollisionFeature::fromFrame(input.after, i, input.q_before, input.dq_commanded,
                                                    report.body_before.position_px))) {

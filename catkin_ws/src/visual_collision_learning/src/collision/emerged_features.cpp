@@ -27,6 +27,9 @@ void checkFrame(const char* caller, const vision::FeatureSet& frame, const std::
 }  // namespace
 
 void EmergedFilterConfig::validate() const {
+  if (!(body_distance >= 0.0 && body_distance <= 1e4)) {
+    throw ConfigError("collision.filter.body_distance", mustBe("in [0, 1e4]", body_distance));
+  }
   if (!(noise_distance > 0.0 && noise_distance <= 1e4)) {
     throw ConfigError("collision.filter.noise_distance", mustBe("in (0, 1e4]", noise_distance));
   }
@@ -48,6 +51,8 @@ std::string toString(DropReason reason) {
       return "body_unknown";
     case DropReason::kNoise:
       return "noise";
+    case DropReason::kBodyFeature:
+      return "body_feature";
   }
   return "unknown";
 }
@@ -59,7 +64,8 @@ std::vector<int> emergedFeatures(const vision::FeatureSet& after, const vision::
 
 EmergedFilterResult filterEmerged(const vision::FeatureSet& after, const std::vector<int>& indices,
                                   const vision::NoiseFeatureStore& noise_store,
-                                  const std::optional<Eigen::Vector2d>& body_px, const EmergedFilterConfig& config) {
+                                  const std::optional<Eigen::Vector2d>& body_px, const EmergedFilterConfig& config,
+                                  const vision::NoiseFeatureStore* body_features) {
   config.validate();
   checkFrame("filterEmerged", after, indices);
   if (body_px && !body_px->allFinite()) throw std::invalid_argument("filterEmerged: the body position is not finite");
@@ -85,6 +91,13 @@ EmergedFilterResult filterEmerged(const vision::FeatureSet& after, const std::ve
       const double d = noise_store.nearestDistance(after.descriptors.row(i));
       if (d < config.noise_distance) {
         result.dropped.push_back(DroppedFeature{i, DropReason::kNoise, d});
+        continue;
+      }
+    }
+    if (body_features && config.body_distance > 0.0 && !body_features->empty()) {
+      const double d = body_features->nearestDistance(after.descriptors.row(i));
+      if (d < config.body_distance) {
+        result.dropped.push_back(DroppedFeature{i, DropReason::kBodyFeature, d});
         continue;
       }
     }

@@ -33,7 +33,7 @@ class CollisionLearnerNodelet : public nodelet::Nodelet {
   }
 
  private:
-  struct Frame {
+  struct Frame {  // a FeatureFrame with its core conversion, made once
     FeatureFrameConstPtr msg;
     vision::FeatureSet features;
   };
@@ -42,11 +42,9 @@ class CollisionLearnerNodelet : public nodelet::Nodelet {
   bool onSetLearning(std_srvs::SetBool::Request& request, std_srvs::SetBool::Response& response);
   void saveMemory();
 
-  // Subscriptions
+  // Subscriptions, service and publications
   ros::Subscriber features_sub_, step_sub_, body_sub_, grid_sub_, image_sub_, depth_sub_, info_sub_;
   ros::ServiceServer set_learning_srv_;
-
-  // Publications
   ros::Publisher state_pub_, debug_pub_, markers_pub_;
 
   // Processing state
@@ -113,7 +111,8 @@ void CollisionLearnerNodelet::onInit() {
   });
   body_sub_ = nh.subscribe<BodyObservation>("body", 50, [this](const BodyObservationConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    assembler_->addBody({m->id, static_cast<bool>(m->found), Eigen::Vector2d(m->position.x, m->position.y)});
+    assembler_->addBody({m->id, static_cast<bool>(m->found), Eigen::Vector2d(m->position.x, m->position.y),
+                         std::vector<int>(m->members.begin(), m->members.end())});
     process();
   });
   grid_sub_ = nh.subscribe<JacobianGrid>("jacobian_grid", 1, [this](const JacobianGridConstPtr& m) {
@@ -162,6 +161,7 @@ void CollisionLearnerNodelet::process() {
     collision::StepReport report;
     try {
       if (!item.probe) learner_->resetBodyPosition();  // repositioned: where the body is now is unknown
+      if (item.body && item.body->found) learner_->addBodyFeatures(item.pair.after->features, item.body->members);
       report = learner_->step(toStepInput(item.pair.before->features, item.pair.after->features, item.pair.step, item.body));
     } catch (const std::exception& e) {
       NODELET_ERROR_THROTTLE(1.0, "command %u: %s", item.pair.step.id, e.what());

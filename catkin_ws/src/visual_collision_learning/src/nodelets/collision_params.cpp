@@ -25,6 +25,7 @@ collision::CollisionLearnerConfig readCollisionLearnerConfig(ParamReader& p) {
   filter.get("spatial_gate", c.filter.spatial_gate);
   filter.get("near_body_px", c.filter.near_body_px);
   filter.get("min_size_px", c.filter.min_size_px);
+  filter.get("body_distance", c.filter.body_distance);
   filter.rejectUnknown();
   ParamReader memory = p.child("memory");
   memory.get("dedup_distance", c.memory.dedup_distance);

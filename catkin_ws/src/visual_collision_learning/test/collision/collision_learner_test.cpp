@@ -402,3 +402,26 @@ TEST(CollisionLearnerConfig, ValidationNamesTheField) {
   EXPECT_THROW(collision::CollisionLearner(collision::CollisionLearnerConfig(), uniformGrid(), nullptr),
                std::invalid_argument);
 }
+
+// The arm's own appearance is in every image: an emerged feature that was seen on the freely moving body
+// (a body cluster member) cannot tell a collision and is not memorised.
+TEST(CollisionLearner, FeaturesSeenOnTheMovingBodyAreNotMemorised) {
+  collision::CollisionLearner learner(collision::CollisionLearnerConfig(), uniformGrid(), noiseStore());
+  // While moving freely, e21 was a member of the body cluster.
+  const vision::FeatureSet seen = frame(kArm + std::vector<P>{{60, 60, 21}});
+  learner.addBodyFeatures(seen, {4});
+  EXPECT_EQ(learner.bodyFeatures().size(), 1u);
+  collision::StepInput free = input(kBackground + kArm, kBackground + shifted(kArm, 10, 0), {0.1, 0.0});
+  free.body_before = at(100, 100);
+  free.body_after = at(110, 100);
+  learner.step(free);
+  const std::vector<P> contact_frame = kBackground + shifted(kArm, 10, 0) + kContact;
+  const collision::StepReport r = learner.step(input(kBackground + shifted(kArm, 10, 0), contact_frame, {0.1, 0.0}));
+  ASSERT_TRUE(r.learned) << r.reason;
+  const vision::FeatureSet after = frame(contact_frame);
+  EXPECT_EQ(r.memorised, indicesOf(after, {20, 22}));  // e21 dropped: seen on the body
+  ASSERT_EQ(r.filtered.dropped.size(), 1u);
+  EXPECT_EQ(r.filtered.dropped[0].index, indicesOf(after, {21})[0]);
+  EXPECT_EQ(r.filtered.dropped[0].reason, collision::DropReason::kBodyFeature);
+  EXPECT_THROW(learner.addBodyFeatures(seen, {9}), std::invalid_argument);
+}

@@ -187,6 +187,13 @@ class CollisionLearner {
   /// @throws std::runtime_error as CollisionFeatureMemory::save().
   void saveMemory(const std::string& path) const { memory_->save(path); }
 
+  /// Features seen on the body while it moved freely (the members of a found body cluster): the arm's own
+  /// appearance, which filterEmerged() keeps out of the memory (EmergedFilterConfig::body_distance). Kept
+  /// bounded: de-duplicated at 2 px and at most 20000, a seeded uniform sample.
+  /// @throws std::invalid_argument when the frame is malformed or an index is out of range (nothing added).
+  void addBodyFeatures(const vision::FeatureSet& after, const std::vector<int>& members);
+  const vision::NoiseFeatureStore& bodyFeatures() const { return body_features_; }
+
   /// Learning on (memorise on blocked steps) or off (recognition only: the memory is never changed).
   void setLearning(bool enabled) { config_.learning = enabled; }
 
@@ -214,6 +221,7 @@ class CollisionLearner {
   /// The before frame of the last transition in which the body moved: a push that cannot move at all shows the
   /// same image as the one before it, so what emerged "in this new transition" is seen against this frame.
   std::optional<vision::FeatureSet> last_moving_before_;
+  vision::NoiseFeatureStore body_features_;
 };
 
 }  // namespace collision

@@ -26,6 +26,10 @@ struct EmergedFilterConfig {
   /// Beyond the paper: drop keypoints whose size is < min_size_px [px] (the tiniest scales are the least
   /// repeatable), in [0, 1e4]; 0 disables the test.
   double min_size_px = 0.0;
+  /// Beyond the paper: an emerged feature within body_distance (descriptor units) of a feature seen on the body
+  /// while it moved freely (the members of the body clusters) is the arm's own appearance, visible in every
+  /// image, and cannot tell a collision: dropped. In [0, 1e4]; 0 disables the test.
+  double body_distance = 150.0;
 
   /// Throws ConfigError naming the first field out of range ("collision.filter.<field>").
   void validate() const;
@@ -37,9 +41,10 @@ enum class DropReason {
   kFarFromBody,  ///< farther than near_body_px from x(t)
   kBodyUnknown,  ///< the spatial gate is on but no body position was given
   kNoise,        ///< within noise_distance of a noise-store descriptor
+  kBodyFeature,  ///< within body_distance of a feature seen on the freely moving body
 };
 
-/// "too_small", "far_from_body", "body_unknown", "noise".
+/// "too_small", "far_from_body", "body_unknown", "noise", "body_feature".
 std::string toString(DropReason reason);
 
 /// One dropped feature.
@@ -72,7 +77,8 @@ std::vector<int> emergedFeatures(const vision::FeatureSet& after, const vision::
 EmergedFilterResult filterEmerged(const vision::FeatureSet& after, const std::vector<int>& indices,
                                   const vision::NoiseFeatureStore& noise_store,
                                   const std::optional<Eigen::Vector2d>& body_px,
-                                  const EmergedFilterConfig& config = EmergedFilterConfig());
+                                  const EmergedFilterConfig& config = EmergedFilterConfig(),
+                                  const vision::NoiseFeatureStore* body_features = nullptr);
 
 }  // namespace collision
 }  // namespace visual_collision_learning

@@ -18,6 +18,7 @@ struct BodyReading {
   std::uint32_t id = 0;
   bool found = false;
   Eigen::Vector2d position_px = Eigen::Vector2d::Zero();
+  std::vector<int> members;  ///< the body cluster's keypoints, indices into the after frame
 };
 
 /// Puts together what the collision learner needs for each command: the frames before and after it (paired
