@@ -81,6 +81,7 @@ collision_learner:            # paper Sec. 3.3: switched state-transition models
   max_joint_step: 0.2         # larger commands reposition the arm: no transition is assessed [rad]
   stamp_tolerance: 0.0        # [s] between a step and its image (a camera's latency on a real arm)
   recognizers: [consistent, paper]   # the first is the default; both run on every image
+  emerged_since_last_move: false     # true: a push that cannot move is compared with the frame before the last move
   switcher:
     sigma_px: 3.0             # scale of the prediction errors in the responsibilities
     account_threshold_px: 6.0 # a model accounts for a transition within this error; else one is created

@@ -250,7 +250,8 @@ StepReport CollisionLearner::step(const StepInput& input) {
   // last step in which it did (the paper's "features that emerge in this new transition for the first time").
   const bool moved = report.observation != ObservationSource::kNone &&
                      report.observed_motion_px.norm() >= config_.blocked.still_px;
-  if (moved || !last_moving_before_ || report.observation == ObservationSource::kNone) {
+  if (!config_.emerged_since_last_move || moved || !last_moving_before_ ||
+      report.observation == ObservationSource::kNone) {
     report.emerged = emergedFeatures(input.after, matches);
   } else {
     report.emerged = emergedFeatures(input.after, matcher_.match(*last_moving_before_, input.after));

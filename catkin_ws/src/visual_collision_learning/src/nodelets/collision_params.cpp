@@ -45,6 +45,7 @@ collision::CollisionLearnerConfig readCollisionLearnerConfig(ParamReader& p) {
   consistent.get("min_matches", c.consistent.min_matches);
   consistent.rejectUnknown();
   p.get("recognizers", c.recognizers);
+  p.get("emerged_since_last_move", c.emerged_since_last_move);
   c.validate();
   return c;
 }

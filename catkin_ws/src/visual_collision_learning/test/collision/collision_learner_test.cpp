@@ -176,17 +176,15 @@ TEST(CollisionLearner, FreeStepThenBlockedStepsThenRecognition) {
   EXPECT_TRUE(recognition(r2, "paper").collision) << recognition(r2, "paper").reason;
   EXPECT_TRUE(recognition(r2, "consistent").collision) << recognition(r2, "consistent").reason;
 
-  // 3. Blocked again: the static model accounts, nothing new is created. The image is the one before it, so what
-  //    emerged is taken against the before frame of the last move (step 1's): the contact's features again,
-  //    already memorised (duplicates).
+  // 3. Blocked again: the static model accounts, nothing new is created or emerges (the same image).
   const collision::StepReport r3 = learner.step(input(contact_frame, contact_frame, {0.1, 0.0}));
   ASSERT_TRUE(r3.evaluated) << r3.reason;
   EXPECT_TRUE(r3.blocked);
   EXPECT_FALSE(r3.switching.created);
   EXPECT_EQ(r3.responsible_model, 1);
   EXPECT_EQ(learner.switcher().modelCount(), 2u);
-  EXPECT_TRUE(r3.emerged_since_earlier_frame);
-  EXPECT_FALSE(r3.emerged.empty());
+  EXPECT_FALSE(r3.emerged_since_earlier_frame);
+  EXPECT_TRUE(r3.emerged.empty());
   EXPECT_TRUE(r3.memorised.empty());
   EXPECT_EQ(r3.memory_size, 3u);
 
@@ -216,7 +214,9 @@ TEST(CollisionLearner, FreeStepThenBlockedStepsThenRecognition) {
 // still accounts for; the next push cannot move at all and shows the same image again. What it memorises
 // must be what emerged with the move into contact, not nothing.
 TEST(CollisionLearner, APushThatCannotMoveLearnsWhatEmergedWithTheMoveIntoContact) {
-  collision::CollisionLearner learner(collision::CollisionLearnerConfig(), uniformGrid(), noiseStore());
+  collision::CollisionLearnerConfig config;
+  config.emerged_since_last_move = true;
+  collision::CollisionLearner learner(config, uniformGrid(), noiseStore());
   // 1. Free move to (110, 100).
   collision::StepInput free = input(kBackground + kArm, kBackground + shifted(kArm, 10, 0), {0.1, 0.0});
   free.body_before = at(100, 100);

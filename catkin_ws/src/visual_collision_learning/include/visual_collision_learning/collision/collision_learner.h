@@ -58,6 +58,11 @@ struct CollisionLearnerConfig {
   vision::MatchParams matching;
   /// Memorise features on blocked steps; false for recognition-only runs (the memory is then never changed).
   bool learning = true;
+  /// false (the paper's): what emerged in a step is what the after frame has and its before frame had not.
+  /// true: a step in which the body did not move is compared with the before frame of the last step in which it
+  /// did (with an arm that stops at the contact, the push that cannot move then learns what came with the
+  /// move into contact). Measured both ways (see the README): true memorised ~20x more and raised false alarms.
+  bool emerged_since_last_move = false;
 
   /// Throws ConfigError naming the first field out of range ("collision.<group>.<field>",
   /// e.g. "collision.switcher.sigma_px").
@@ -126,9 +131,8 @@ struct StepReport {
   bool joints_blocked = false;
 
   // Features (indices into the after frame).
-  /// After-keypoints unmatched in the frame before the transition into the present state: this step's before
-  /// frame when the body moved in it, else the before frame of the last step in which it moved (a push that
-  /// cannot move shows the image before it again; what emerged came with the move into contact).
+  /// After-keypoints unmatched in this step's before frame; with emerged_since_last_move, in the before frame of
+  /// the last step in which the body moved when it did not move in this one.
   std::vector<int> emerged;
   bool emerged_since_earlier_frame = false;  ///< emerged was taken against an earlier frame than this step's before
   EmergedFilterResult filtered;  ///< emerged split into kept / dropped (only computed on a learning step)
