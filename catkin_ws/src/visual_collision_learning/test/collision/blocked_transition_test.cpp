@@ -1,5 +1,7 @@
 #include "visual_collision_learning/collision/blocked_transition.h"
 
+#include "../support/config_test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -57,12 +59,7 @@ TEST(IsBlockedTransition, RejectsNonFiniteMotionsAndBadConfig) {
 
 TEST(BlockedTransitionConfig, ValidationNamesTheField) {
   auto field = [](const collision::BlockedTransitionConfig& c) {
-    try {
-      c.validate();
-    } catch (const collision::ConfigError& e) {
-      return e.parameter();
-    }
-    return std::string("(accepted)");
+    return visual_collision_learning::testing::rejectedField(c);
   };
   EXPECT_EQ(field(config(4.0, 0.25, 1.5)), "(accepted)");
   EXPECT_EQ(field(config(-1.0, 0.25, 1.5)), "collision.blocked.min_expected_motion_px");

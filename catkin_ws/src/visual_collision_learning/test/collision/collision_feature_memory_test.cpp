@@ -1,5 +1,7 @@
 #include "visual_collision_learning/collision/collision_feature_memory.h"
 
+#include "../support/config_test_support.h"
+
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -190,12 +192,7 @@ TEST(CollisionFeatureMemory, RefusesNonFiniteFeaturesAndTracksRevisions) {
 
 TEST(CollisionMemoryConfig, ValidationNamesTheField) {
   auto field = [](const collision::CollisionMemoryConfig& c) {
-    try {
-      c.validate();
-    } catch (const collision::ConfigError& e) {
-      return e.parameter();
-    }
-    return std::string("(accepted)");
+    return visual_collision_learning::testing::rejectedField(c);
   };
   EXPECT_EQ(field(collision::CollisionMemoryConfig()), "(accepted)");
   EXPECT_EQ(field(config(-1.0, 3.0, 10)), "collision.memory.dedup_distance");

@@ -1,5 +1,7 @@
 #include "visual_collision_learning/collision/collision_learner.h"
 
+#include "../support/config_test_support.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -363,12 +365,7 @@ TEST(CollisionLearner, WithoutJacobianOrBodyNothingIsEvaluated) {
 
 TEST(CollisionLearnerConfig, ValidationNamesTheField) {
   auto field = [](const collision::CollisionLearnerConfig& c) {
-    try {
-      c.validate();
-    } catch (const collision::ConfigError& e) {
-      return e.parameter();
-    }
-    return std::string("(accepted)");
+    return visual_collision_learning::testing::rejectedField(c);
   };
   collision::CollisionLearnerConfig c;
   EXPECT_EQ(field(c), "(accepted)");

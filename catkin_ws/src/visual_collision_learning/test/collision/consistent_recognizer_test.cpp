@@ -1,5 +1,7 @@
 #include "visual_collision_learning/collision/consistent_recognizer.h"
 
+#include "../support/config_test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -150,12 +152,7 @@ TEST(ConsistentRecognizer, AnUnknownBodyOrEmptyMemoryRecognisesNothingAndSaysSo)
 
 TEST(ConsistentRecognizerConfig, ValidationNamesTheField) {
   auto field = [](const collision::ConsistentRecognizerConfig& c) {
-    try {
-      c.validate();
-    } catch (const collision::ConfigError& e) {
-      return e.parameter();
-    }
-    return std::string("(accepted)");
+    return visual_collision_learning::testing::rejectedField(c);
   };
   collision::ConsistentRecognizerConfig c;
   EXPECT_EQ(field(c), "(accepted)");

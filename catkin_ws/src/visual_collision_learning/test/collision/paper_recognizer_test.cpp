@@ -1,5 +1,7 @@
 #include "visual_collision_learning/collision/paper_recognizer.h"
 
+#include "../support/config_test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -107,12 +109,7 @@ TEST(PaperRecognizer, RejectsAMalformedFrameNullMemoryAndBadConfig) {
   EXPECT_THROW(recognizer.recognize(bad, {}), std::invalid_argument);
   EXPECT_THROW(collision::PaperRecognizer(nullptr), std::invalid_argument);
   auto field = [](const collision::PaperRecognizerConfig& c) {
-    try {
-      c.validate();
-    } catch (const collision::ConfigError& e) {
-      return e.parameter();
-    }
-    return std::string("(accepted)");
+    return visual_collision_learning::testing::rejectedField(c);
   };
   collision::PaperRecognizerConfig c;
   EXPECT_EQ(field(c), "(accepted)");
