@@ -60,6 +60,7 @@ void toMessage(const vision::BodyResult& body, BodyObservation& msg) {
   msg.matched = static_cast<std::uint32_t>(body.matched_count);
   msg.unmatched = static_cast<std::uint32_t>(body.unmatched_count);
   msg.unmatched_indices.assign(body.unmatched_after_indices.begin(), body.unmatched_after_indices.end());
+  msg.confidence = body.found ? 1.0 : 0.0;  // the motion cluster has no graded support
 }
 
 void toMessage(const vision::ProbeDetection& detection, BodyObservation& msg) {
