@@ -1,6 +1,17 @@
 #!/usr/bin/python3
-"""Writes results_dir/report.md (the paper's figures beside ours) and figures/*.png once the evaluator
-has written metrics.json, prints the tables, and exits, which ends the experiment's launch."""
+"""Writes results_dir/report.md (the paper's figures beside ours) and figures/*.png from metrics.json.
+
+Two ways to run it:
+  - as the experiment's `report` node (launch/experiment.launch): waits for the evaluator's metrics.json
+    (evaluation/written), saves debug figures seen meanwhile, writes the report and exits, which ends the launch.
+    Private params: ~results_dir (required), ~timeout [s], ~compare_results_dirs (comma-separated, may be empty).
+  - by hand, no ROS master needed, on a finished run:
+      make_report.py --results-dir DIR [--compare DIR[,DIR]]
+Each compare dir (its metrics.json) adds a column "σ = <its camera_noise_stddev>" beside ours to the body
+tracking, Jacobian and Table 2 rows; a missing or unfinished one is said in the report.
+"""
+import argparse
+import glob
 import json
 import os
 import sys
@@ -10,11 +21,6 @@ import matplotlib
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-import rospy  # noqa: E402
-from sensor_msgs.msg import Image  # noqa: E402
-from std_msgs.msg import String  # noqa: E402
-
-from visual_collision_learning.msg import BodyObservation, CollisionState  # noqa: E402
 
 # The paper's results (Sec. 4.2 and Table 2).
 PAPER = {
@@ -24,6 +30,11 @@ PAPER = {
     'collision_detection': {'images': 294, 'collision_images': 21, 'tp': 15, 'fn': 6, 'fp': 4, 'tn': 269},
 }
 COLLISION_TARGETS = {'tpr': 0.95, 'fpr': 0.01}
+# Body tracking: the tracked point stays on one material point of one link.
+TRACKING_TARGETS = {'modal_link_rate': 0.99, 'spread_mm': 15.0}
+# Jacobian: the grid against the tracked point's own exact Jacobian, and its predictions.
+JACOBIAN_TARGETS = {'tracked_median': 0.08, 'tracked_p90': 0.20, 'held_out_median': 0.08, 'sequential_median': 0.10}
+MATCHING_TARGETS = {'wrong_match_rate': 0.02}  # at the 3 px headline tolerance
 DEBUG_FIGURES = 3
 
 
@@ -33,6 +44,72 @@ def pct(v):
 
 def num(v, fmt='%.1f'):
     return '—' if v is None else fmt % v
+
+
+def get(d, *path):
+    """d[path[0]][path[1]]..., None where a level is missing or not an object (older metrics.json)."""
+    for key in path:
+        if not isinstance(d, dict):
+            return None
+        d = d.get(key)
+    return d
+
+
+def noise_label(m):
+    """'σ = 4' from the run's camera_noise_stddev; None when its metrics.json predates the key."""
+    v = m.get('camera_noise_stddev')
+    return None if v is None else 'σ = %g' % v
+
+
+def ours_label(m):
+    label = noise_label(m)
+    return 'ours' if label is None else 'ours, %s' % label
+
+
+def limit_pct(limit):
+    """A target as a percentage: 0.08 -> '8 %'."""
+    return '%g %%' % (100.0 * limit)
+
+
+def verdict(value, limit, at_least=False):
+    """'met', '**missed**' or 'not measured' for one value against its target."""
+    return target_met_at_least(value, limit) if at_least else target_met(value, limit)
+
+
+def with_verdict(text, value, limit, at_least=False):
+    """A compare run's cell: the value and whether it meets the target, e.g. '99.2 % (met)'."""
+    if value is None:
+        return 'not measured'
+    return '%s (%s)' % (text, verdict(value, limit, at_least))
+
+
+def load_compares(dirs):
+    """[(column label, metrics)] of the compare runs that have a metrics.json, and a note per run for the report."""
+    runs, notes = [], []
+    labels = []
+    for d in dirs:
+        path = d if os.path.isfile(d) else os.path.join(d, 'metrics.json')
+        try:
+            with open(path) as f:
+                cm = json.load(f)
+        except FileNotFoundError:
+            notes.append('Compare run `%s`: no metrics.json (missing or not finished): not compared.' % d)
+            continue
+        except (OSError, ValueError) as e:
+            notes.append('Compare run `%s`: metrics.json unreadable (%s): not compared.' % (d, e))
+            continue
+        if not isinstance(cm, dict):
+            notes.append('Compare run `%s`: metrics.json is not an object: not compared.' % d)
+            continue
+        label = noise_label(cm) or 'σ = ?'
+        if label in labels:  # two runs at the same noise: keep the columns apart
+            label = '%s [%d]' % (label, labels.count(label) + 1)
+        labels.append(label)
+        runs.append((label, cm))
+        notes.append('Compare run `%s`: column "%s"%s%s.' % (
+            d, label, '' if noise_label(cm) else ' (its metrics.json has no camera_noise_stddev)',
+            '; **it was aborted**' if cm.get('aborted') else ''))
+    return runs, notes
 
 
 def body_table(m):
@@ -55,25 +132,113 @@ def body_table(m):
     return rows
 
 
-def matching_table(m):
+def tolerance_keys(*blocks):
+    """The at_px keys of the given sift_matching blocks, in numeric order ('1', '2', '3')."""
+    keys = set()
+    for b in blocks:
+        keys.update((get(b, 'at_px') or {}).keys())
+    return sorted(keys, key=float)
+
+
+def matching_table(m, compares=()):
     sm = m.get('sift_matching')
     if not sm:
-        return []
+        return ['**SIFT matching on the hand (Table 2)**: not measured (no `sift_matching` in metrics.json).']
     default = sm['matcher']
     cols = [default] + [k for k in sm['by_matcher'] if k != default]
     p = PAPER['sift_matching']
+    # The compare runs: their primary matcher's figures (the top keys of their sift_matching block).
+    others = [(label, cm.get('sift_matching')) for label, cm in compares]
     rows = ['| SIFT matching on the hand (Table 2) | paper | ' +
-            ' | '.join('ours, %s%s' % (c, ' (default)' if c == default else '') for c in cols) + ' |',
-            '|' + '---|' * (2 + len(cols))]
-    rows.append('| avg. features on the hand per pair | %s | ' % num(p['avg_features']) +
-                ' | '.join(num(sm['by_matcher'][c]['avg_features']) for c in cols) + ' |')
-    for key, label in [('success_rate', 'success (within %.0f px)' % sm.get('tolerance_px', 3)),
+            ' | '.join('%s, %s%s' % (ours_label(m), c, ' (default)' if c == default else '') for c in cols) +
+            ''.join(' | %s, %s' % (label, get(o, 'matcher') or '—') for label, o in others) + ' |',
+            '|' + '---|' * (2 + len(cols) + len(others))]
+
+    def line(label, paper, ours_of, other_of=None):
+        other_of = other_of or ours_of
+        return ('| %s | %s | ' % (label, paper) + ' | '.join(ours_of(sm['by_matcher'][c]) for c in cols) +
+                ''.join(' | ' + (other_of(o) if o else 'not measured') for _, o in others) + ' |')
+
+    rows.append(line('avg. features on the hand per pair', num(p['avg_features']),
+                     lambda b: num(b.get('avg_features'))))
+    for key, label in [('success_rate', 'success (within %g px, the headline)' % sm.get('tolerance_px', 3)),
                        ('no_match_rate', 'failure 1: no match'), ('wrong_match_rate', 'failure 2: wrong match')]:
-        rows.append('| %s | %s | ' % (label, pct(p[key])) + ' | '.join(pct(sm['by_matcher'][c][key]) for c in cols) + ' |')
-    rows.append('| ceiling: SIFT re-detected the point (within the tolerance) | — | ' +
-                ' | '.join(pct(sm['by_matcher'][c].get('repeatable_rate')) for c in cols) + ' |')
-    rows.append('| success among re-detected points | — | ' +
-                ' | '.join(pct(sm['by_matcher'][c].get('success_of_repeatable_rate')) for c in cols) + ' |')
+        rows.append(line(label, pct(p[key]), lambda b, k=key: pct(b.get(k))))
+    rows.append(line('ceiling: SIFT re-detected the point (within the tolerance)', '—',
+                     lambda b: pct(b.get('repeatable_rate'))))
+    rows.append(line('success among re-detected points', '—', lambda b: pct(b.get('success_of_repeatable_rate'))))
+    keys = tolerance_keys(sm, *[o for _, o in others])
+    if not keys:
+        rows.append(line('at 1 / 2 / 3 px', '—', lambda b: 'not measured'))
+    for t in keys:
+        for key, label in [('success_rate', 'at %s px: success' % t), ('wrong_match_rate', 'at %s px: wrong match' % t),
+                           ('repeatable_rate', 'at %s px: re-detected (ceiling)' % t)]:
+            rows.append(line(label, '—', lambda b, t=t, k=key: pct(get(b, 'at_px', t, k)) if get(b, 'at_px', t) else
+                             'not measured'))
+    limit = MATCHING_TARGETS['wrong_match_rate']
+    wrong = sm.get('wrong_match_rate')
+    sentence = 'Target (%s, at the %g px headline): wrong matches ≤ %s: %s (%s)' % (
+        default, sm.get('tolerance_px', 3), limit_pct(limit), pct(wrong), verdict(wrong, limit))
+    for label, o in others:
+        w = get(o, 'wrong_match_rate')
+        sentence += '; %s: %s' % (label, with_verdict(pct(w), w, limit))
+    rows += ['', sentence + '. The 3 px headline equals the body detector\'s guided-pass radius; the rates at 1 and '
+             '2 px show how much of its success is the line drawn at that radius. No match does not depend on the '
+             'tolerance.']
+    return rows
+
+
+def body_tracking_table(m, compares=()):
+    """The tracked point (body/tracked) against the motion cluster (body, the baseline): does each stay on one
+    material point of the arm?"""
+    runs = [(ours_label(m), m)] + list(compares)
+    if not any(r.get('body_tracking') or r.get('body_cluster') for _, r in runs):
+        return ['**Body tracking**: not measured (no `body_tracking` or `body_cluster` in metrics.json).']
+    rows = ['| body tracking: one material point of the arm? | target | ' + ' | '.join(label for label, _ in runs) +
+            ' | target met? |', '|' + '---|' * (3 + len(runs))]
+    rate_limit, spread_limit = TRACKING_TARGETS['modal_link_rate'], TRACKING_TARGETS['spread_mm']
+
+    def rate_text(b):
+        if b.get('modal_link_rate') is None:
+            return '—'
+        return '%s%s' % (pct(b.get('modal_link_rate')), ' (link %d)' % b['modal_link'] if b.get('modal_link') else '')
+
+    def spread_text(b):
+        return '—' if b.get('spread_mm') is None else '%.1f mm' % b['spread_mm']
+
+    for key, name, targets in [('body_tracking', 'tracked point', True), ('body_cluster', 'motion cluster (baseline)',
+                                                                           False)]:
+        def line(label, target, text_of, value_of=None, limit=None, at_least=False):
+            cells = []
+            for i, (_, r) in enumerate(runs):
+                b = r.get(key)
+                if not b:
+                    cells.append('not measured')
+                elif limit is None or i == 0:
+                    cells.append(text_of(b))
+                else:
+                    cells.append(with_verdict(text_of(b), value_of(b), limit, at_least))
+            ours = m.get(key)
+            met = NO_TARGET if limit is None else verdict(value_of(ours) if ours else None, limit, at_least)
+            return '| %s | %s | %s | %s |' % (label, target, ' | '.join(cells), met)
+
+        rows.append(line('%s: observations (found)' % name, '—',
+                         lambda b: '%d (%d)' % (b.get('observations', 0), b.get('found', 0))))
+        if targets:
+            rows.append(line('%s: found ones on its modal link' % name, '≥ %s' % limit_pct(rate_limit), rate_text,
+                             lambda b: b.get('modal_link_rate'), rate_limit, at_least=True))
+            rows.append(line('%s: spread on the modal link (RMS)' % name, '≤ %.0f mm' % spread_limit, spread_text,
+                             lambda b: b.get('spread_mm'), spread_limit))
+        else:
+            rows.append(line('%s: found ones on its modal link' % name, '—', rate_text))
+            rows.append(line('%s: spread on the modal link (RMS)' % name, '—', spread_text))
+    t = m.get('body_tracking') or {}
+    mean, rate = t.get('mean_point_in_link_m'), t.get('modal_link_rate')
+    rows += ['', 'Targets (tracked point): on the modal link ≥ %s: %s, %s; spread ≤ %.0f mm: %s, %s.%s' % (
+        limit_pct(rate_limit), pct(rate), verdict(rate, rate_limit, at_least=True),
+        spread_limit, spread_text(t) if t else '—', verdict(t.get('spread_mm'), spread_limit),
+        ' Its mean material point: link %d, (%s) mm in the link\'s frame.' % (
+            t['modal_link'], ', '.join('%.1f' % (1000 * v) for v in mean)) if mean and t.get('modal_link') else '')]
     return rows
 
 
@@ -129,45 +294,84 @@ def target_met(value, limit):
 NO_TARGET = 'reported, no target yet'
 
 
-def jacobian_table(m):
+def jacobian_table(m, compares=()):
     j = m.get('jacobian')
     if not j:
-        return []
+        return ['**Image-Jacobian grid**: not measured (no `jacobian` in metrics.json).']
+    others = [(label, cm.get('jacobian') or {}) for label, cm in compares]
     # metrics.json before the held_out block: `held_out` was the estimator's own count, now `held_out_count`.
     held = j.get('held_out') if isinstance(j.get('held_out'), dict) else {}
     count = j.get('held_out_count', j.get('held_out') if not held else 0) or 0
     seq, fixed = j.get('sequential') or {}, j.get('fixed_point') or {}
-    rows = ['| image-Jacobian grid (Sec. 3.2) | paper | target | ours, batch | ours, batch + Broyden | target met? |',
-            '|---|---|---|---|---|---|']
-    rows.append('| cells valid | 11 x 11 grid, no figure | all | %d / %d | | %s |' %
-                (j['valid_cells'], j['cells'], 'met' if j['valid_cells'] == j['cells'] else '**missed**'))
-    rows.append('| median relative error vs the true Jacobian | — | ≤ 10 %% | %s | | %s |' %
-                (pct(j.get('median_rel_error')), target_met(j.get('median_rel_error'), 0.10)))
-    rows.append('| 90th percentile relative error | — | ≤ 25 %% | %s | | %s |' %
-                (pct(j.get('p90_rel_error')), target_met(j.get('p90_rel_error'), 0.25)))
-    rows.append('| held-out prediction J(q) dq, median relative error, as the estimator saw it (%d commands) '
-                '| — | ≤ 15 %% | %s | %s | %s |' %
-                (count, pct(j.get('prediction_median_rel_error')), pct(j.get('online_prediction_median_rel_error')),
-                 target_met(j.get('prediction_median_rel_error'), 0.15)))
+    tracked = j.get('tracked_point') if isinstance(j.get('tracked_point'), dict) else None
+    rows = ['| image-Jacobian grid (Sec. 3.2) | paper | target | %s, batch | %s, batch + Broyden | ' %
+            (ours_label(m), ours_label(m)) + ''.join('%s, batch | ' % label for label, _ in others) + 'target met? |',
+            '|' + '---|' * (6 + len(others))]
+
+    def line(label, paper, target, ours, broyden, met, other_of=lambda o: '', limit=None, value_of=None):
+        cells = []
+        for _, o in others:
+            if not o:
+                cells.append('not measured')
+            elif limit is None:
+                cells.append(other_of(o))
+            else:
+                cells.append(with_verdict(other_of(o), value_of(o), limit))
+        return '| ' + ' | '.join([label, paper, target, ours, broyden] + cells + [met]).replace('|  |', '| |') + ' |'
+
+    def error_line(label, path, limit=None):
+        """One relative error at `path` in the jacobian block: ours, each compare run's, and the target."""
+        value = get(j, *path)
+        return line(label, '—', '≤ %s' % limit_pct(limit) if limit is not None else '—', pct(value), '',
+                    verdict(value, limit) if limit is not None else NO_TARGET, lambda o: pct(get(o, *path)), limit,
+                    lambda o: get(o, *path))
+
+    rows.append(line('cells valid', '11 x 11 grid, no figure', 'all', '%d / %d' % (j['valid_cells'], j['cells']), '',
+                     'met' if j['valid_cells'] == j['cells'] else '**missed**',
+                     lambda o: '%d / %d' % (o.get('valid_cells', 0), o.get('cells', 0))))
+    rows.append(error_line('median relative error vs the true Jacobian', ('median_rel_error',), 0.10))
+    rows.append(error_line('90th percentile relative error', ('p90_rel_error',), 0.25))
+    rows.append(line('held-out prediction J(q) dq, median relative error, as the estimator saw it (%d commands)' %
+                     count, '—', '≤ 15 %', pct(j.get('prediction_median_rel_error')),
+                     pct(j.get('online_prediction_median_rel_error')),
+                     target_met(j.get('prediction_median_rel_error'), 0.15),
+                     lambda o: pct(o.get('prediction_median_rel_error')), 0.15,
+                     lambda o: o.get('prediction_median_rel_error')))
     if held:
-        rows.append('| held-out commands used (body found, prediction made) / planned | — | | %d / %d | | %s |' %
-                    (held.get('used', 0), held.get('planned', 0), NO_TARGET))
-        rows.append('| held-out, median relative error of J(q) dq | — | ≤ 15 %% | %s | | %s |' %
-                    (pct(held.get('median_rel_error')), target_met(held.get('median_rel_error'), 0.15)))
-        rows.append('| held-out, 90th percentile relative error | — | — | %s | | %s |' %
-                    (pct(held.get('p90_rel_error')), NO_TARGET))
-        rows.append('| held-out, median absolute error | — | — | %s px | | %s |' %
-                    (num(held.get('median_abs_error_px')), NO_TARGET))
+        rows.append(line('held-out commands used (body found, prediction made) / planned', '—', '',
+                         '%d / %d' % (held.get('used', 0), held.get('planned', 0)), '', NO_TARGET,
+                         lambda o: '%d / %d' % (get(o, 'held_out', 'used') or 0, get(o, 'held_out', 'planned') or 0)))
+        rows.append(error_line('held-out, median relative error of J(q) dq', ('held_out', 'median_rel_error'),
+                               JACOBIAN_TARGETS['held_out_median']))
+        rows.append(error_line('held-out, 90th percentile relative error', ('held_out', 'p90_rel_error')))
+        abs_px = num(held.get('median_abs_error_px'))
+        rows.append(line('held-out, median absolute error', '—', '—', '%s px' % abs_px, '', NO_TARGET,
+                         lambda o: '%s px' % num(get(o, 'held_out', 'median_abs_error_px'))))
     if seq:
-        rows.append('| sequential x(k-1) + J dq, median relative error (%d of %d commands) | — | — | %s | | %s |' %
-                    (seq.get('used', 0), seq.get('commands', 0), pct(seq.get('median_rel_error')), NO_TARGET))
-        rows.append('| sequential, 90th percentile relative error | — | — | %s | | %s |' %
-                    (pct(seq.get('p90_rel_error')), NO_TARGET))
+        rows.append(error_line('sequential x(k-1) + J dq, median relative error (%d of %d commands)' %
+                               (seq.get('used', 0), seq.get('commands', 0)), ('sequential', 'median_rel_error'),
+                               JACOBIAN_TARGETS['sequential_median']))
+        rows.append(error_line('sequential, 90th percentile relative error', ('sequential', 'p90_rel_error')))
     if fixed:
-        rows.append('| fixed point (tool tip) vs the cell\'s J, median relative error | — | — | %s | | %s |' %
-                    (pct(fixed.get('median_rel_error')), NO_TARGET))
-        rows.append('| fixed point (tool tip), 90th percentile relative error | — | — | %s | | %s |' %
-                    (pct(fixed.get('p90_rel_error')), NO_TARGET))
+        rows.append(error_line('fixed point (tool tip) vs the cell\'s J, median relative error',
+                               ('fixed_point', 'median_rel_error')))
+        rows.append(error_line('fixed point (tool tip), 90th percentile relative error',
+                               ('fixed_point', 'p90_rel_error')))
+    # Beside the tool tip: the point the tracker keeps to (body_tracking's modal link and mean material point).
+    tracked_label = 'tracked point (body_tracking\'s mean material point) vs the cell\'s J'
+    if tracked is not None:
+        rows.append(error_line(tracked_label + ', median relative error', ('tracked_point', 'median_rel_error'),
+                               JACOBIAN_TARGETS['tracked_median']))
+        rows.append(error_line('tracked point, 90th percentile relative error', ('tracked_point', 'p90_rel_error'),
+                               JACOBIAN_TARGETS['tracked_p90']))
+    else:
+        for label, key, limit in [(tracked_label + ', median relative error', 'median_rel_error', 'tracked_median'),
+                                  ('tracked point, 90th percentile relative error', 'p90_rel_error', 'tracked_p90')]:
+            def other(o, k=key):
+                tracked_o = get(o, 'tracked_point')
+                return pct(tracked_o.get(k)) if isinstance(tracked_o, dict) else 'not measured'
+            rows.append(line(label, '—', '≤ %s' % limit_pct(JACOBIAN_TARGETS[limit]), 'not measured', '',
+                             'not measured', other))
     return rows
 
 
@@ -238,10 +442,80 @@ def bar_figure(m, path):
     return True
 
 
-def main():
+def split_dirs(text):
+    """'a, b,,c' -> ['a', 'b', 'c']: a comma-separated list of results dirs, which may be empty."""
+    return [d.strip() for d in (text or '').split(',') if d.strip()]
+
+
+def write_report(results_dir, m, compares, notes, body_figures, collision_figures):
+    """report.md from metrics `m` (and the compare runs), written whole or not at all; returns its path."""
+    figures = os.path.join(results_dir, 'figures')
+    os.makedirs(figures, exist_ok=True)
+    noise = m.get('camera_noise_stddev')
+    lines = ['# visual_collision_learning: results', '',
+             'Seed %d; phases: %s.%s' % (m.get('seed', 0), ', '.join(m.get('phases', [])),
+                                         ' **The run was aborted: see the console.**' if m.get('aborted') else ''),
+             '',
+             'Camera noise: %s.' % ('σ = %g (simulation/pixel_noise_stddev, intensity levels of 255)' % noise
+                                    if noise is not None else
+                                    'not measured (this metrics.json predates camera_noise_stddev)'), '']
+    if notes:
+        lines += notes + ['']
+    for table in (body_table(m), matching_table(m, compares), body_tracking_table(m, compares),
+                  jacobian_table(m, compares), collision_tables(m), timing_table(m)):
+        if table:
+            lines += table + ['']
+    if bar_figure(m, os.path.join(figures, 'paper_vs_ours.png')):
+        lines += ['![paper vs ours](figures/paper_vs_ours.png)', '']
+    if jacobian_figure(m, os.path.join(figures, 'jacobian_error.png')):
+        lines += ['![Jacobian error over the grid](figures/jacobian_error.png)', '']
+    for name in body_figures:
+        lines += ['![body detection: matched blue, unmatched red, body cluster outlined](figures/%s)' % name]
+    for name in collision_figures:
+        lines += ['![collision: emerged red, dropped as noise grey, memorised yellow, recognised magenta](figures/%s)' % name]
+    path = os.path.join(results_dir, 'report.md')
+    with open(path + '.tmp', 'w') as f:
+        f.write('\n'.join(lines) + '\n')
+    os.replace(path + '.tmp', path)
+    return path
+
+
+def parse_args(argv):
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument('--results-dir', help='a finished run: write its report now, without ROS')
+    parser.add_argument('--compare', action='append', default=[], metavar='DIR[,DIR]',
+                        help='results dirs to compare with (their metrics.json), one column each; may repeat')
+    # roslaunch adds __name:= and __log:=; remappings are ROS's, not ours.
+    return parser.parse_args([a for a in argv if ':=' not in a])
+
+
+def by_hand(args):
+    results_dir = args.results_dir
+    try:
+        with open(os.path.join(results_dir, 'metrics.json')) as f:
+            m = json.load(f)
+    except (OSError, ValueError) as e:
+        sys.exit('make_report: no readable metrics.json in %s: %s' % (results_dir, e))
+    compares, notes = load_compares([d for c in args.compare for d in split_dirs(c)])
+    # The debug figures come only from a live run; keep those it saved.
+    figures = os.path.join(results_dir, 'figures')
+    saved = [os.path.basename(f) for f in sorted(glob.glob(os.path.join(figures, 'body_detection_*.png')))]
+    collision_saved = [os.path.basename(f)
+                       for f in sorted(glob.glob(os.path.join(figures, 'collision_features_*.png')))]
+    print('make_report: wrote %s' % write_report(results_dir, m, compares, notes, saved, collision_saved))
+
+
+def as_node(args):
+    import rospy
+    from sensor_msgs.msg import Image
+    from std_msgs.msg import String
+    from visual_collision_learning.msg import BodyObservation, CollisionState
+
     rospy.init_node('report')
     results_dir = rospy.get_param('~results_dir')
     timeout = rospy.get_param('~timeout', 1800.0)
+    compare_dirs = split_dirs(rospy.get_param('~compare_results_dirs', '')) + \
+        [d for c in args.compare for d in split_dirs(c)]
     figures = os.path.join(results_dir, 'figures')
     os.makedirs(figures, exist_ok=True)
     written = threading.Event()
@@ -287,26 +561,17 @@ def main():
         sys.exit(1)
     with open(os.path.join(results_dir, 'metrics.json')) as f:
         m = json.load(f)
+    # Read after our own run: a compare run launched beside this one may have finished meanwhile.
+    compares, notes = load_compares(compare_dirs)
+    rospy.loginfo('report: wrote %s', write_report(results_dir, m, compares, notes, saved, collision_saved))
 
-    lines = ['# visual_collision_learning: results', '',
-             'Seed %d; phases: %s.%s' % (m.get('seed', 0), ', '.join(m.get('phases', [])),
-                                         ' **The run was aborted: see the console.**' if m.get('aborted') else ''), '']
-    for table in (body_table(m), matching_table(m), jacobian_table(m), collision_tables(m), timing_table(m)):
-        if table:
-            lines += table + ['']
-    if bar_figure(m, os.path.join(figures, 'paper_vs_ours.png')):
-        lines += ['![paper vs ours](figures/paper_vs_ours.png)', '']
-    if jacobian_figure(m, os.path.join(figures, 'jacobian_error.png')):
-        lines += ['![Jacobian error over the grid](figures/jacobian_error.png)', '']
-    for name in saved:
-        lines += ['![body detection: matched blue, unmatched red, body cluster outlined](figures/%s)' % name]
-    for name in collision_saved:
-        lines += ['![collision: emerged red, dropped as noise grey, memorised yellow, recognised magenta](figures/%s)' % name]
-    text = '\n'.join(lines) + '\n'
-    with open(os.path.join(results_dir, 'report.md.tmp'), 'w') as f:
-        f.write(text)
-    os.replace(os.path.join(results_dir, 'report.md.tmp'), os.path.join(results_dir, 'report.md'))
-    rospy.loginfo('report: wrote %s', os.path.join(results_dir, 'report.md'))
+
+def main():
+    args = parse_args(sys.argv[1:])
+    if args.results_dir:
+        by_hand(args)
+    else:
+        as_node(args)
 
 
 if __name__ == '__main__':

@@ -3,18 +3,38 @@
 #include "visual_collision_learning/common/atomic_file.h"
 #include "visual_collision_learning/evaluation/error_statistics.h"
 
+#include <cmath>
 #include <cstdio>
+#include <string>
 
 namespace visual_collision_learning {
 namespace evaluation {
+
+void EvaluationConfig::setScene(const sim::SceneConfig& scene) {
+  arm = scene.arm;
+  camera = sim::makeStereoRig(scene.camera).left;
+  camera_noise_stddev = scene.pixel_noise_stddev;
+}
 
 void EvaluationConfig::validate() const {
   if (!(near_link_px > 0 && near_link_px < 200)) throw ConfigError("near_link_px", mustBe("in (0, 200) px", near_link_px));
   if (!(match_tolerance_px > 0 && match_tolerance_px < 50)) {
     throw ConfigError("match_tolerance_px", mustBe("in (0, 50) px", match_tolerance_px));
   }
+  for (std::size_t k = 0; k < match_tolerances_px.size(); ++k) {
+    const std::string name = "match_tolerances_px[" + std::to_string(k) + "]";
+    const double t = match_tolerances_px[k];
+    if (!(t > 0 && t < 50)) throw ConfigError(name, mustBe("in (0, 50) px", t));
+    // Two equal tolerances would write one key of at_px twice.
+    for (std::size_t e = 0; e < k; ++e) {
+      if (match_tolerances_px[e] == t) throw ConfigError(name, mustBe("unlike the others", t));
+    }
+  }
   if (!(contact_distance_m >= 0 && contact_distance_m <= 0.2)) {
     throw ConfigError("contact_distance", mustBe("in [0, 0.2] m", contact_distance_m));
+  }
+  if (!(camera_noise_stddev >= 0 && std::isfinite(camera_noise_stddev))) {
+    throw ConfigError("scene.simulation.pixel_noise_stddev", mustBe(">= 0", camera_noise_stddev));
   }
 }
 
@@ -30,7 +50,7 @@ const EvaluationConfig& validated(const EvaluationConfig& config) {
 ExperimentMetrics::ExperimentMetrics(const EvaluationConfig& config)
     : config_(validated(config)),
       primary_matcher_(config.primary_matcher),
-      matches_(config.match_tolerance_px),
+      matches_(config.match_tolerance_px, config.match_tolerances_px),
       jacobian_(config.arm, config.camera),
       collision_(config.contact_distance_m),
       collision_moved_(config.contact_distance_m) {}
@@ -74,9 +94,12 @@ std::string ExperimentMetrics::bodyAcquisitionProgress() const {
 Json ExperimentMetrics::toJson(const jacobian::JacobianGrid* grid, double wall_s) const {
   Json root = Json::object();
   run_.writeTo(root);
+  root["camera_noise_stddev"] = config_.camera_noise_stddev;
   if (bodies_.hasData()) root["body_extraction"] = bodies_.block(primary_matcher_);
   if (matches_.hasData()) root["sift_matching"] = matches_.block(primary_matcher_);
-  if (grid && jacobian_.hasData()) root["jacobian"] = jacobian_.block(*grid);
+  if (tracking_.hasData()) root["body_tracking"] = tracking_.block();
+  if (cluster_.hasData()) root["body_cluster"] = cluster_.block();
+  if (grid && jacobian_.hasData()) root["jacobian"] = jacobian_.block(*grid, tracking_.meanPoint());
   if (collision_.hasData()) root["collision_detection"] = collision_.block(default_recognizer_);
   if (collision_moved_.hasData()) root["collision_detection_moved"] = collision_moved_.block(default_recognizer_);
   root["timing"] = timing_.block(wall_s);

@@ -3,7 +3,8 @@
 namespace visual_collision_learning {
 namespace evaluation {
 
-Json JacobianAccumulator::block(const jacobian::JacobianGrid& grid) const {
+Json JacobianAccumulator::block(const jacobian::JacobianGrid& grid,
+                               const std::optional<MaterialPoint>& tracked_point) const {
   const CellErrors cells = cells_.evaluate(grid);
   const PredictionErrors predictions = predictions_.evaluate();
   const HeldOutErrors held_out = held_out_.evaluate(grid);
@@ -41,6 +42,16 @@ Json JacobianAccumulator::block(const jacobian::JacobianGrid& grid) const {
   f["median_rel_error"] = fixed_point.summary.median;
   f["p90_rel_error"] = fixed_point.summary.p90;
   block["fixed_point"] = f;
+
+  if (tracked_point) {
+    // The point the tracker keeps to, fixed on its link: what a grid learnt from the tracked body should predict.
+    const FixedPointErrors tracked =
+        fixedPointErrors(grid, kinematics_, camera_, tracked_point->link, tracked_point->in_link);
+    Json t = Json::object();
+    t["median_rel_error"] = tracked.summary.median;
+    t["p90_rel_error"] = tracked.summary.p90;
+    block["tracked_point"] = t;
+  }
 
   Json cell_errors = Json::array();
   for (const std::vector<double>& row : cells.by_cell) {

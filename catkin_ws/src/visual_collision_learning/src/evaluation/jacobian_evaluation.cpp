@@ -1,7 +1,7 @@
 #include "visual_collision_learning/evaluation/jacobian_evaluation.h"
 
-#include <cmath>
-#include <cstdint>
+#include "visual_collision_learning/evaluation/surface_point.h"
+
 #include <stdexcept>
 
 namespace visual_collision_learning {
@@ -28,17 +28,12 @@ std::optional<TrueJacobianSample> trueJacobianSample(const sim::ArmKinematics& k
                                                      const sim::PinholeCamera& camera, const cv::Mat& labels,
                                                      const cv::Mat& depth, const Eigen::Vector2d& body_px,
                                                      const Eigen::Vector2d& q_before, const Eigen::Vector2d& q_after) {
-  if (!body_px.allFinite() || !q_before.allFinite() || !q_after.allFinite()) return std::nullopt;
-  const int u = static_cast<int>(std::lround(body_px.x())), r = static_cast<int>(std::lround(body_px.y()));
-  if (u < 0 || r < 0 || u >= labels.cols || r >= labels.rows || u >= depth.cols || r >= depth.rows) return std::nullopt;
-  const int link = labels.at<std::uint8_t>(r, u);
-  if (link != 1 && link != 2) return std::nullopt;  // the body position is off the arm: no surface point to follow
-  const float z = depth.at<float>(r, u);
-  if (!std::isfinite(z)) return std::nullopt;
+  if (!q_before.allFinite() || !q_after.allFinite()) return std::nullopt;
   const sim::ArmPoses after = kinematics.poses(q_after);
-  const Eigen::Vector3d world = camera.backProject(body_px.x(), body_px.y(), z);
-  const Eigen::Vector3d in_link = (link == 1 ? after.link1 : after.link2).inverse() * world;
-  return TrueJacobianSample{q_before, q_after - q_before, trueImageJacobian(kinematics, camera, link, in_link, q_before)};
+  const auto point = materialPointUnder(camera, labels, depth, body_px, after.link1, after.link2);
+  if (!point) return std::nullopt;  // no surface point to follow
+  return TrueJacobianSample{q_before, q_after - q_before,
+                            trueImageJacobian(kinematics, camera, point->link, point->in_link, q_before)};
 }
 
 double relativeError(const Eigen::Matrix2d& estimate, const Eigen::Matrix2d& truth) {

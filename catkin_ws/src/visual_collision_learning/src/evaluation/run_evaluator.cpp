@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "visual_collision_learning/evaluation/jacobian_evaluation.h"
+#include "visual_collision_learning/evaluation/surface_point.h"
 
 namespace visual_collision_learning {
 namespace evaluation {
@@ -30,12 +31,37 @@ void RunEvaluator::addKeypoints(std::int64_t stamp_ns, const std::vector<cv::Poi
 void RunEvaluator::addStep(const StepInput& step) { commands_.put<1>(step.id, step); }
 
 void RunEvaluator::addBody(const BodyInput& body) {
-  if (body.matcher == metrics_.primaryMatcher()) commands_.put<0>(body.id, body);
+  if (body.matcher == metrics_.primaryMatcher()) {
+    commands_.put<0>(body.id, body);
+    followPoint(metrics_.cluster(), body);
+  }
   frames_.whenPresent<kLabels>(body.stamp_ns, [this, body](std::int64_t, const FrameJoin::Record& frame) {
     const cv::Point2d at(body.position_px.x(), body.position_px.y());
     const BodyVerdict v = judgeBody(frame.get<kLabels>().image, body.found, at, metrics_.config().near_link_px);
     metrics_.bodies().addVerdict(body.matcher, body.id, v);
     if (on_verdict_) on_verdict_(body, v);
+  });
+}
+
+void RunEvaluator::addPrimaryBody(const BodyInput& body) {
+  metrics_.notePrimaryMatcher(body.matcher);
+  metrics_.timing().addBodyDetection(body.processing_ms);
+  addBody(body);
+}
+
+void RunEvaluator::addTrackedBody(const BodyInput& body) { followPoint(metrics_.tracking(), body); }
+
+void RunEvaluator::followPoint(BodyTrackingAccumulator& points, const BodyInput& body) {
+  points.addObservation(body.found);
+  if (!body.found) return;
+  frames_.whenPresent<kLabels, kDepth, kTruth>(body.stamp_ns, [this, &points, body](std::int64_t,
+                                                                                    const FrameJoin::Record& frame) {
+    const FrameTruth& truth = frame.get<kTruth>();
+    sim::PinholeCamera camera = metrics_.config().camera;  // the scene's intrinsics, the frame's pose
+    camera.world_from_optical = truth.left_camera;
+    const auto point = materialPointUnder(camera, frame.get<kLabels>().image, frame.get<kDepth>().image,
+                                          body.position_px, truth.link1, truth.link2);
+    if (point) points.addPoint(*point);
   });
 }
 
@@ -78,8 +104,11 @@ void RunEvaluator::judgeMatches(const MatchesInput& matches, const FrameJoin::Re
   in.link2_length = (truth.tool.translation() - truth.link2.translation()).norm();
   const sim::PinholeCamera& c = metrics_.config().camera;  // the scene's intrinsics, the frame's pose
   in.camera = {c.fx, c.fy, c.cx, c.cy, c.width, c.height, truth.left_camera};
-  in.tolerance_px = metrics_.config().match_tolerance_px;
-  metrics_.matches().addCounts(matches.matcher, matches.id, evaluateHandMatching(in));
+  std::vector<double> tolerances{metrics_.config().match_tolerance_px};  // the headline first, then at_px's
+  const std::vector<double>& at = metrics_.matches().tolerances();
+  tolerances.insert(tolerances.end(), at.begin(), at.end());
+  const std::vector<HandMatchCounts> counts = evaluateHandMatching(in, tolerances);
+  metrics_.matches().addCounts(matches.matcher, matches.id, counts.front(), {counts.begin() + 1, counts.end()});
 }
 
 }  // namespace evaluation

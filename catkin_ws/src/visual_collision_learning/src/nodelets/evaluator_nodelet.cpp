@@ -40,9 +40,8 @@ evaluation::SharedImage sharedImage(const sensor_msgs::ImageConstPtr& m, const s
 
 evaluation::BodyInput bodyInput(const BodyObservation& m) {
   return {stampOf(m.header.stamp), m.header.frame_id, m.id, m.matcher, m.found != 0, {m.position.x, m.position.y},
-          {m.displacement.x, m.displacement.y}};
+          {m.displacement.x, m.displacement.y}, m.processing_ms};
 }
-
 }  // namespace
 
 class EvaluatorNodelet : public nodelet::Nodelet {
@@ -79,13 +78,12 @@ void EvaluatorNodelet::onInit() {
     p.get("results_dir", results_dir_);
     if (results_dir_.empty()) throw ParamError(p.fullName("results_dir") + ": required (where metrics.json goes)");
     p.get("near_link_px", config.near_link_px);
-    p.get("match_tolerance_px", config.match_tolerance_px);
+    p.get("match_tolerance_px", config.match_tolerance_px);  // the evaluator's own: no matcher's radius
+    p.get("match_tolerances_px", config.match_tolerances_px);
     p.get("primary_matcher", config.primary_matcher);
     p.get("contact_distance", config.contact_distance_m);
-    ParamReader scene_params = p.child("scene");  // ground truth: the evaluator may know the arm
-    const sim::SceneConfig scene = readScene(scene_params);
-    config.arm = scene.arm;
-    config.camera = sim::makeStereoRig(scene.camera).left;
+    ParamReader scene = p.child("scene");  // ground truth: the evaluator may know the arm (and the noise:= run)
+    config.setScene(readScene(scene));
     p.rejectUnknown();
     // Validates the config (a ConfigError names the key: "near_link_px: must be in (0, 200) px, got 300").
     evaluator_ = std::make_unique<evaluation::RunEvaluator>(config, [this](const auto& body, const auto& v) {
@@ -108,16 +106,16 @@ void EvaluatorNodelet::onInit() {
   start_ = ros::WallTime::now();
   written_pub_ = getNodeHandle().advertise<std_msgs::String>("evaluation/written", 1, true);
   verdict_pub_ = getNodeHandle().advertise<BodyVerdict>("evaluation/body", 50);
-  namespace enc = sensor_msgs::image_encodings;
   subscribe<sensor_msgs::Image>("ground_truth/labels", 10, [this](const auto& m, const auto& ptr) {
-    evaluator_->addLabels(stampOf(m.header.stamp), sharedImage(ptr, enc::MONO8));
+    evaluator_->addLabels(stampOf(m.header.stamp), sharedImage(ptr, sensor_msgs::image_encodings::MONO8));
   });
   subscribe<sensor_msgs::Image>("stereo/depth/image_raw", 10, [this](const auto& m, const auto& ptr) {
-    evaluator_->addDepth(stampOf(m.header.stamp), sharedImage(ptr, enc::TYPE_32FC1));
+    evaluator_->addDepth(stampOf(m.header.stamp), sharedImage(ptr, sensor_msgs::image_encodings::TYPE_32FC1));
   });
   subscribe<GroundTruthState>("ground_truth/state", 20, [this](const GroundTruthState& m, const auto&) {
-    evaluator_->addTruth(stampOf(m.header.stamp), {m.id, poseFromMsg(m.link2_pose), poseFromMsg(m.tool_pose),
-                                                   poseFromMsg(m.left_camera_pose), m.obstacle_distances});
+    evaluator_->addTruth(stampOf(m.header.stamp), {m.id, poseFromMsg(m.link1_pose), poseFromMsg(m.link2_pose),
+                                                   poseFromMsg(m.tool_pose), poseFromMsg(m.left_camera_pose),
+                                                   m.obstacle_distances});
   });
   subscribe<FeatureFrame>("features", 20, [this](const FeatureFrame& m, const auto&) {
     evaluator_->metrics().timing().addFrame(m.processing_ms, m.sift_ms);
@@ -126,12 +124,13 @@ void EvaluatorNodelet::onInit() {
     evaluator_->addKeypoints(stampOf(m.header.stamp), keypoints);
   });
   subscribe<BodyObservation>("body", 50, [this](const BodyObservation& m, const auto&) {
-    evaluator_->metrics().notePrimaryMatcher(m.matcher);
-    evaluator_->metrics().timing().addBodyDetection(m.processing_ms);
-    evaluator_->addBody(bodyInput(m));
+    evaluator_->addPrimaryBody(bodyInput(m));
   });
-  subscribe<BodyObservation>("body_detector/compare", 50, [this](const auto& m, const auto&) {
+  subscribe<BodyObservation>("body_detector/compare", 50, [this](const BodyObservation& m, const auto&) {
     evaluator_->addBody(bodyInput(m));  // other matchers, judged beside the primary one
+  });
+  subscribe<BodyObservation>("body/tracked", 50, [this](const BodyObservation& m, const auto&) {
+    evaluator_->addTrackedBody(bodyInput(m));  // the tracked point: body_tracking, beside the cluster's
   });
   subscribe<FeatureMatches>("body_detector/matches", 50, [this](const FeatureMatches& m, const auto&) {
     evaluation::MatchesInput in{stampOf(m.header.stamp), stampOf(m.before_stamp), m.id, m.matcher, {}};
@@ -181,7 +180,7 @@ void EvaluatorNodelet::writeMetrics() {
   } catch (const std::exception& e) {
     NODELET_ERROR("jacobian_grid not evaluated: %s", e.what());
   }
-  if (evaluator_->unjudged() > 0) NODELET_WARN("%zu observations never met their ground truth", evaluator_->unjudged());
+  if (evaluator_->unjudged() > 0) NODELET_WARN("%zu judgements never met their ground truth", evaluator_->unjudged());
   const std::string path = results_dir_ + "/metrics.json";
   try {
     evaluator_->metrics().write(path, grid ? &*grid : nullptr, (ros::WallTime::now() - start_).toSec());

@@ -75,3 +75,37 @@ TEST(HandMatching, SkipsPointsWithoutDepth) {
   in.before_points = {{56, 35}};
   EXPECT_EQ(vcl::evaluateHandMatching(in).features, 0);
 }
+
+TEST(HandMatching, AMatchOneAndAHalfPixelsOffIsRightAtTwoAndThreePixelsAndWrongAtOne) {
+  vcl::HandMatchInput in;
+  in.camera = {100, 100, 50, 40, 100, 80, Eigen::Isometry3d::Identity()};
+  in.before_labels = barLabels();
+  in.before_depth = cv::Mat(80, 100, CV_32FC1, cv::Scalar(2.0f));
+  // The hand as above, standing still: each point's true after position is its before position.
+  in.link2_before.translation() = Eigen::Vector3d(0.0, -0.1, 2.0);
+  in.link2_after = in.link2_before;
+  in.link2_length = 0.2;
+  in.before_points = {{56, 35}, {57, 37}};
+  in.after_points = {{57.5f, 35}, {57, 37.5f}};
+  in.matches = {{0, 0}};  // 1.5 px off; point 1 unmatched, though SIFT re-detected it 0.5 px off
+  const std::vector<vcl::HandMatchCounts> at = vcl::evaluateHandMatching(in, {1.0, 2.0, 3.0});
+  ASSERT_EQ(at.size(), 3u);
+  EXPECT_EQ(at[0].features, 2);
+  EXPECT_EQ(at[0].success, 0);
+  EXPECT_EQ(at[0].wrong, 1);
+  EXPECT_EQ(at[0].no_match, 1);
+  EXPECT_EQ(at[0].repeatable, 1);  // only point 1's re-detection is within 1 px
+  for (int k : {1, 2}) {
+    EXPECT_EQ(at[k].features, 2) << k;
+    EXPECT_EQ(at[k].success, 1) << k;
+    EXPECT_EQ(at[k].wrong, 0) << k;
+    EXPECT_EQ(at[k].no_match, 1) << k;
+    EXPECT_EQ(at[k].repeatable, 2) << k;
+  }
+  // The single-tolerance form is the same count at in.tolerance_px.
+  in.tolerance_px = 1.0;
+  EXPECT_EQ(vcl::evaluateHandMatching(in).wrong, 1);
+  in.tolerance_px = 2.0;
+  EXPECT_EQ(vcl::evaluateHandMatching(in).success, 1);
+  EXPECT_TRUE(vcl::evaluateHandMatching(in, {}).empty());
+}

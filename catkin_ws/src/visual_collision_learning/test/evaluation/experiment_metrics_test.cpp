@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
 namespace vcl = visual_collision_learning;
 namespace ev = vcl::evaluation;
 
@@ -44,6 +46,72 @@ TEST(ExperimentMetrics, RefusesThresholdsOutOfRangeNamingThem) {
   } catch (const vcl::ConfigError& e) {
     EXPECT_EQ(e.parameter(), "match_tolerance_px");
   }
+  c = config();
+  c.match_tolerances_px = {1.0, 50.0};
+  try {
+    ev::ExperimentMetrics m(c);
+    FAIL() << "match_tolerances_px[1] = 50 accepted";
+  } catch (const vcl::ConfigError& e) {
+    EXPECT_EQ(e.parameter(), "match_tolerances_px[1]");
+    EXPECT_STREQ(e.what(), "match_tolerances_px[1]: must be in (0, 50) px, got 50");
+  }
+  c.match_tolerances_px = {0.0};
+  EXPECT_THROW(ev::ExperimentMetrics{c}, vcl::ConfigError);
+  c.match_tolerances_px = {2.0, 1.0, 2.0};
+  try {
+    ev::ExperimentMetrics m(c);
+    FAIL() << "a tolerance twice accepted";
+  } catch (const vcl::ConfigError& e) {
+    EXPECT_EQ(e.parameter(), "match_tolerances_px[2]");
+  }
+  c.match_tolerances_px = {};  // no at_px: allowed
+  EXPECT_NO_THROW(ev::ExperimentMetrics{c});
+  c = config();
+  c.camera_noise_stddev = -1;
+  try {
+    ev::ExperimentMetrics m(c);
+    FAIL() << "a negative noise accepted";
+  } catch (const vcl::ConfigError& e) {
+    EXPECT_EQ(e.parameter(), "scene.simulation.pixel_noise_stddev");
+  }
+}
+
+TEST(ExperimentMetrics, TheToleranceIsTheEvaluatorsOwnAndTheNoiseTheScenes) {
+  // Nothing of a matcher's configuration reaches the evaluation's: its defaults are its own.
+  const ev::EvaluationConfig defaults;
+  EXPECT_EQ(defaults.match_tolerance_px, 3.0);
+  EXPECT_EQ(defaults.match_tolerances_px, (std::vector<double>{1.0, 2.0, 3.0}));
+  vcl::sim::SceneConfig scene;
+  scene.pixel_noise_stddev = 4.5;
+  scene.arm.link_length = {{0.4, 0.3}};
+  ev::EvaluationConfig c;
+  c.setScene(scene);
+  EXPECT_EQ(c.camera_noise_stddev, 4.5);
+  EXPECT_EQ(c.arm.link_length[0], 0.4);
+  EXPECT_EQ(c.camera.fx, 600.0);
+  EXPECT_NE(ev::ExperimentMetrics(c).toJson(nullptr, 0.0).dump().find("\"camera_noise_stddev\": 4.5,\n"),
+            std::string::npos);
+}
+
+TEST(ExperimentMetrics, BodyTrackingAndClusterBlocksAndTheTrackedPointOfTheJacobian) {
+  ev::ExperimentMetrics m(config());
+  m.addProbe("jacobian_learning", 1);
+  m.cluster().addObservation(false);
+  std::string dump = m.toJson(nullptr, 1.0).dump();
+  EXPECT_EQ(dump.find("\"body_tracking\""), std::string::npos) << dump;
+  EXPECT_NE(dump.find("\"body_cluster\": {\n    \"observations\": 1,\n    \"found\": 0,\n"), std::string::npos) << dump;
+  const auto grid = ev::test::twoByTwoGrid();
+  EXPECT_EQ(m.toJson(&grid, 1.0).dump().find("tracked_point"), std::string::npos);  // no tracked observations
+  m.tracking().addObservation(true);
+  EXPECT_EQ(m.toJson(&grid, 1.0).dump().find("tracked_point"), std::string::npos);  // none on the arm
+  m.tracking().addPoint({2, Eigen::Vector3d(0.2, 0, 0.015)});
+  dump = m.toJson(&grid, 1.0).dump();
+  EXPECT_NE(dump.find("\"body_tracking\": {\n    \"observations\": 1,\n    \"found\": 1,\n    \"modal_link\": 2,\n"),
+            std::string::npos)
+      << dump;
+  // Every cell invalid: a tracked_point with nothing to measure.
+  EXPECT_NE(dump.find("\"tracked_point\": {\n      \"median_rel_error\": null,"), std::string::npos) << dump;
+  EXPECT_LT(dump.find("\"body_cluster\""), dump.find("\"jacobian\""));
 }
 
 TEST(ExperimentMetrics, RoutesProbesByPhaseAndWritesOnlyTheBlocksItHas) {
@@ -62,11 +130,13 @@ TEST(ExperimentMetrics, RoutesProbesByPhaseAndWritesOnlyTheBlocksItHas) {
 
   const std::string dump = m.toJson(nullptr, 1.0).dump();
   EXPECT_EQ(dump.find("{\n  \"seed\": 7,\n  \"aborted\": false,\n  \"phases\": [\"body_acquisition\", \"jacobian_learning\"],\n"
-                      "  \"body_extraction\": {\n    \"poses\": 2,\n"),
+                      "  \"camera_noise_stddev\": 0,\n  \"body_extraction\": {\n    \"poses\": 2,\n"),
             0u)
       << dump;
   EXPECT_EQ(dump.find("\"sift_matching\""), std::string::npos);  // no match counts
   EXPECT_EQ(dump.find("\"jacobian\""), std::string::npos);       // no grid, no learning probes
+  EXPECT_EQ(dump.find("\"body_tracking\""), std::string::npos);  // no tracked observations
+  EXPECT_EQ(dump.find("\"body_cluster\""), std::string::npos);
   EXPECT_NE(dump.find("\"timing\": {"), std::string::npos);
 
   m.addProbe("jacobian_learning", 10);

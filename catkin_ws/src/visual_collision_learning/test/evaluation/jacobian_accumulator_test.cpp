@@ -69,3 +69,30 @@ TEST(JacobianAccumulator, WritesTheOldKeysAndTheNewBlocksBesideThem) {
       << dump;
   EXPECT_NE(dump.find("\"cell_rel_error\": [[null, null], [null, null]]"), std::string::npos) << dump;
 }
+
+TEST(JacobianAccumulator, TrackedPointOnlyWithAPointAndAgainstThatPoint) {
+  const vcl::sim::SceneConfig scene;
+  ev::JacobianAccumulator acc(scene.arm, vcl::sim::makeStereoRig(scene.camera).left);
+  acc.addLearningProbe(1);
+  // Cell (0, 0) at q = 0 holds the exact J of link 1's point (0.2, 0, 0) (see FixedPointErrors); cell (1, 1)
+  // holds zero: |0 - J| / |J| = 1 against any point.
+  auto grid = ev::test::twoByTwoGrid(0.2);
+  Eigen::Matrix2d exact;
+  exact << 0.0, 0.0, -600 * 0.2 / 0.85, 0.0;
+  ev::test::setValid(grid, 0, 0, exact);
+  ev::test::setValid(grid, 1, 1, Eigen::Matrix2d::Zero());
+  EXPECT_EQ(acc.block(grid).dump().find("tracked_point"), std::string::npos);  // no tracked observations
+  const std::string dump = acc.block(grid, ev::MaterialPoint{1, Eigen::Vector3d(0.2, 0, 0)}).dump();
+  // Nearest rank over {0, 1}: the upper median and p90 are both 1.
+  EXPECT_NE(dump.find("  \"fixed_point\": {\n"), std::string::npos) << dump;
+  EXPECT_NE(dump.find("  },\n  \"tracked_point\": {\n    \"median_rel_error\": 1,\n    \"p90_rel_error\": 1\n  },\n"
+                      "  \"cell_rel_error\""),
+            std::string::npos)
+      << dump;
+  const ev::FixedPointErrors e =
+      ev::fixedPointErrors(grid, vcl::sim::ArmKinematics(scene.arm), vcl::sim::makeStereoRig(scene.camera).left, 1,
+                           Eigen::Vector3d(0.2, 0, 0));
+  ASSERT_EQ(e.errors.size(), 2u);
+  EXPECT_NEAR(e.errors[0], 0.0, 1e-9);
+  EXPECT_NEAR(e.errors[1], 1.0, 1e-12);
+}

@@ -96,6 +96,15 @@ TEST(RunEvaluator, MatchesAreJudgedOnceBothFramesAreComplete) {
   EXPECT_EQ(t.counts.success, 1);
   EXPECT_EQ(t.counts.wrong, 1);
   EXPECT_EQ(t.counts.no_match, 1);
+  // The same pair at 1, 2 and 3 px (the default match_tolerances_px): point 1's true position (57, 37) is 1.4 px
+  // from the after keypoint (56, 36), re-detected at 2 and 3 px only.
+  ASSERT_EQ(t.at.size(), 3u);
+  EXPECT_EQ(t.at[0].success, 1);
+  EXPECT_EQ(t.at[0].wrong, 1);
+  EXPECT_EQ(t.at[0].no_match, 1);
+  EXPECT_EQ(t.at[0].repeatable, 2);
+  EXPECT_EQ(t.at[1].repeatable, 3);
+  EXPECT_EQ(t.at[2].repeatable, 3);
 }
 
 TEST(RunEvaluator, ThePrimaryBodyJoinsItsStepForTheJacobianBlock) {
@@ -120,6 +129,71 @@ TEST(RunEvaluator, AnObservationOlderThanTheWindowIsCountedUnjudged) {
   for (std::int64_t stamp = 1000; stamp < 1000 + static_cast<std::int64_t>(ev::RunEvaluator::kFrameCapacity); ++stamp) {
     evaluator.addLabels(stamp, barLabels());
   }
-  evaluator.addBody(body(999, 1, "ratio", 45, 35));  // its frame is older than all 32 held
+  evaluator.addBody(body(999, 1, "plain", 45, 35));  // its frame is older than all 32 held
   EXPECT_EQ(evaluator.unjudged(), 1u);
+  // The primary matcher's body is judged twice, its verdict and its material point (body_cluster): both lost.
+  evaluator.addBody(body(998, 2, "ratio", 45, 35));
+  EXPECT_EQ(evaluator.unjudged(), 3u);
+}
+
+TEST(RunEvaluator, TrackedAndClusterBodiesFindTheMaterialPointUnderThem) {
+  ev::RunEvaluator evaluator(config());
+  // Link 1 over columns 10..29, link 2 over 40..59, rows 30..39; depth 2 m. The frame's left camera sits 1 m
+  // below the configured one (which is at the origin): a pixel (u, v) sees world ((u - 50) / 50, (v - 40) / 50, 1)
+  // — with the configured pose instead, z would be 2 and every point 1 m off its link.
+  cv::Mat labels(80, 100, CV_8UC1, cv::Scalar(0));
+  labels(cv::Rect(10, 30, 20, 10)).setTo(1);
+  labels(cv::Rect(40, 30, 20, 10)).setTo(2);
+  ev::FrameTruth t;
+  t.link1.translation() = Eigen::Vector3d(-0.8, -0.1, 1.0);
+  t.link2.translation() = Eigen::Vector3d(-0.2, -0.1, 1.0);
+  t.left_camera.translation() = Eigen::Vector3d(0.0, 0.0, -1.0);
+  for (std::int64_t stamp : {100, 200}) {
+    evaluator.addLabels(stamp, {labels, nullptr});
+    evaluator.addTruth(stamp, t);
+  }
+  evaluator.addDepth(100, depth(2.0f));
+  // On link 2 around (45, 35), world (-0.1, -0.1, 1), link 2's (0.1, 0, 0): 20 mm away along x or y each.
+  evaluator.addTrackedBody(body(100, 1, "tracker", 44, 35));
+  evaluator.addTrackedBody(body(100, 2, "tracker", 46, 35));
+  evaluator.addTrackedBody(body(100, 3, "tracker", 45, 34));
+  evaluator.addTrackedBody(body(200, 4, "tracker", 45, 36));  // before its frame's depth: waits for it
+  evaluator.addTrackedBody(body(100, 5, "tracker", 70, 60));  // off the arm
+  evaluator.addTrackedBody(body(100, 6, "tracker", 20, 35));  // on link 1
+  ev::BodyInput lost = body(100, 7, "tracker", 45, 35);
+  lost.found = false;
+  evaluator.addTrackedBody(lost);
+  EXPECT_EQ(evaluator.metrics().tracking().summary().modal_link_rate, 3.0 / 6.0);  // one still waiting
+  evaluator.addDepth(200, depth(2.0f));
+
+  const ev::BodyTrackingSummary s = evaluator.metrics().tracking().summary();
+  EXPECT_EQ(s.observations, 7);
+  EXPECT_EQ(s.found, 6);
+  EXPECT_EQ(s.modal_link, 2);
+  EXPECT_DOUBLE_EQ(s.modal_link_rate, 4.0 / 6.0);
+  EXPECT_NEAR(s.spread_mm, 20.0, 1e-9);
+  EXPECT_NEAR((s.mean_point_in_link_m - Eigen::Vector3d(0.1, 0.0, 0.0)).norm(), 0.0, 1e-12);
+
+  // The cluster: the primary matcher's bodies only.
+  evaluator.addBody(body(100, 8, "ratio", 45, 35));
+  evaluator.addBody(body(100, 8, "plain", 20, 35));
+  const ev::BodyTrackingSummary c = evaluator.metrics().cluster().summary();
+  EXPECT_EQ(c.observations, 1);
+  EXPECT_EQ(c.modal_link, 2);
+  EXPECT_EQ(c.spread_mm, 0.0);
+  EXPECT_NEAR((c.mean_point_in_link_m - Eigen::Vector3d(0.1, 0.0, 0.0)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(evaluator.unjudged(), 0u);
+}
+
+TEST(RunEvaluator, ThePrimaryBodyNamesThePrimaryMatcherAndIsTimed) {
+  ev::EvaluationConfig c = config();
+  c.primary_matcher.clear();
+  ev::RunEvaluator evaluator(c);
+  ev::BodyInput b = body(100, 1, "ratio_mutual", 45, 35);
+  b.processing_ms = 12.5;
+  evaluator.addPrimaryBody(b);
+  evaluator.addPrimaryBody(body(200, 2, "plain", 45, 35));  // the first names it
+  EXPECT_EQ(evaluator.metrics().primaryMatcher(), "ratio_mutual");
+  EXPECT_EQ(evaluator.metrics().cluster().summary().observations, 1);
+  EXPECT_NE(evaluator.metrics().toJson(nullptr, 1.0).dump().find("\"body_detection_ms\": 12.5,"), std::string::npos);
 }

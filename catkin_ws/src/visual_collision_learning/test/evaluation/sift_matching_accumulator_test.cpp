@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 namespace ev = visual_collision_learning::evaluation;
 
@@ -69,4 +71,55 @@ TEST(SiftMatchingAccumulator, NoPairsGiveNullRatesNotZero) {
   EXPECT_TRUE(acc.hasData());
   const std::string dump = acc.block("ratio").dump();
   EXPECT_NE(dump.find("\"pairs\": 0,\n  \"avg_features\": null,\n  \"success_rate\": null"), std::string::npos) << dump;
+}
+
+TEST(SiftMatchingAccumulator, WritesTheRatesAtEachToleranceBesideTheHeadline) {
+  ev::SiftMatchingAccumulator acc(3.0, {1.0, 2.0, 3.0});
+  acc.addProbe(1);
+  acc.addProbe(2);
+  // Probe 1: one hand feature matched 1.5 px off: wrong at 1 px, right at 2 and 3 px. Probe 2: one never matched.
+  const ev::HandMatchCounts right = counts(1, 1, 0, 0, 1), wrong = counts(1, 0, 0, 1, 0), none = counts(1, 0, 1, 0, 1);
+  acc.addCounts("ratio", 1, right, {wrong, right, right});
+  acc.addCounts("ratio", 2, none, {none, none, none});
+  EXPECT_THROW(acc.addCounts("ratio", 3, right, {right}), std::invalid_argument);  // one count per tolerance
+  const ev::MatchTally t = acc.tally("ratio");
+  ASSERT_EQ(t.at.size(), 3u);
+  EXPECT_EQ(t.at[0].wrong, 1);
+  EXPECT_EQ(t.at[1].success, 1);
+  const std::string dump = acc.block("ratio").dump();
+  const char* at_px =
+      "  \"at_px\": {\n"
+      "    \"1\": {\n"
+      "      \"success_rate\": 0,\n"
+      "      \"no_match_rate\": 0.5,\n"
+      "      \"wrong_match_rate\": 0.5,\n"
+      "      \"repeatable_rate\": 0.5\n"
+      "    },\n"
+      "    \"2\": {\n"
+      "      \"success_rate\": 0.5,\n"
+      "      \"no_match_rate\": 0.5,\n"
+      "      \"wrong_match_rate\": 0,\n"
+      "      \"repeatable_rate\": 1\n"
+      "    },\n"
+      "    \"3\": {\n"
+      "      \"success_rate\": 0.5,\n"
+      "      \"no_match_rate\": 0.5,\n"
+      "      \"wrong_match_rate\": 0,\n"
+      "      \"repeatable_rate\": 1\n"
+      "    }\n"
+      "  },\n"
+      "  \"matcher\": \"ratio\",\n"
+      "  \"tolerance_px\": 3,\n";
+  EXPECT_NE(dump.find(at_px), std::string::npos) << dump;
+  EXPECT_NE(dump.find("\"by_matcher\": {\n    \"ratio\": {"), std::string::npos) << dump;
+  EXPECT_NE(dump.find("      \"at_px\": {\n        \"1\": {\n"), std::string::npos) << dump;  // by_matcher too
+}
+
+TEST(SiftMatchingAccumulator, KeysOfFractionalTolerances) {
+  ev::SiftMatchingAccumulator acc(3.0, {0.5, 1.5});
+  acc.addProbe(1);
+  acc.addCounts("ratio", 1, counts(1, 1, 0, 0, 1), {counts(1, 0, 0, 1, 0), counts(1, 1, 0, 0, 1)});
+  const std::string dump = acc.block("ratio").dump();
+  EXPECT_NE(dump.find("\"0.5\": {"), std::string::npos) << dump;
+  EXPECT_NE(dump.find("\"1.5\": {"), std::string::npos) << dump;
 }

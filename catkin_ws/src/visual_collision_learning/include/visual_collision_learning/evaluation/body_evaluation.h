@@ -59,9 +59,16 @@ struct HandMatchCounts {
   }
 };
 
-/// Where the surface point under each hand keypoint went (depth + link poses, projected through the
-/// camera), and how the matcher did on it. Keypoints without depth or off the hand are not counted.
+/// Where the surface point under each hand keypoint went (surfacePointUnder(), carried by link 2's poses and
+/// projected through the camera), and how the matcher did on it within `input.tolerance_px`. Keypoints without
+/// depth or off the hand are not counted.
 HandMatchCounts evaluateHandMatching(const HandMatchInput& input);
+
+/// The same, once per tolerance of `tolerances_px` [px] (in order; `input.tolerance_px` is not used): the same
+/// hand features and no_match at each, success, wrong and repeatable by each tolerance. One pass over the
+/// keypoints, so that a table at several tolerances costs about what one does.
+std::vector<HandMatchCounts> evaluateHandMatching(const HandMatchInput& input,
+                                                  const std::vector<double>& tolerances_px);
 
 }  // namespace evaluation
 }  // namespace visual_collision_learning

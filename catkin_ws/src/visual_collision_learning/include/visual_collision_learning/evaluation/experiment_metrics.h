@@ -3,6 +3,7 @@
 #include "visual_collision_learning/common/config_error.h"
 #include "visual_collision_learning/common/json.h"
 #include "visual_collision_learning/evaluation/body_extraction_accumulator.h"
+#include "visual_collision_learning/evaluation/body_tracking_accumulator.h"
 #include "visual_collision_learning/evaluation/collision_detection_accumulator.h"
 #include "visual_collision_learning/evaluation/jacobian_accumulator.h"
 #include "visual_collision_learning/evaluation/run_status_accumulator.h"
@@ -14,6 +15,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace visual_collision_learning {
 namespace evaluation {
@@ -29,12 +31,22 @@ constexpr const char* kCollisionMovedTestPhase = "collision_test_b";     ///< Ta
 /// What the evaluation needs to know beyond the data: thresholds and the ground truth of the scene.
 struct EvaluationConfig {
   double near_link_px = 15.0;       ///< "around the link": within this of an arm pixel [px], in (0, 200)
-  double match_tolerance_px = 3.0;  ///< a hand match within this of the true position is right [px], in (0, 50)
+  /// A hand match within this of the true position is right [px], in (0, 50): Table 2's headline, the old
+  /// reference. The evaluator's own: nothing ties it to a matcher's parameter (the guided pass's radius).
+  double match_tolerance_px = 3.0;
+  /// Table 2 again at each of these [px] (`sift_matching.at_px`), each in (0, 50), no two equal; may be empty.
+  std::vector<double> match_tolerances_px{1.0, 2.0, 3.0};
   std::string primary_matcher;      ///< the matcher scored as the run's; empty: the first primary body's
   sim::ArmConfig arm;               ///< the scene's arm
   sim::PinholeCamera camera;        ///< the scene's left camera
   double contact_distance_m = 0.01; ///< an image shows a collision when the arm is this close to an obstacle [m], in [0, 0.2]
-  /// @throws ConfigError naming the field ("near_link_px", "match_tolerance_px", "contact_distance") and its range.
+  /// The scene's simulation/pixel_noise_stddev [intensity levels of 255], >= 0: written as `camera_noise_stddev`,
+  /// so that a report says which noise level its run had.
+  double camera_noise_stddev = 0.0;
+  /// The ground truth of `scene` (after its overrides, e.g. noise:=): its arm, its left camera, its pixel noise.
+  void setScene(const sim::SceneConfig& scene);
+  /// @throws ConfigError naming the field ("near_link_px", "match_tolerance_px", "match_tolerances_px[i]",
+  /// "contact_distance", "scene.simulation.pixel_noise_stddev") and its range.
   void validate() const;
 };
 
@@ -65,19 +77,24 @@ class ExperimentMetrics {
 
   BodyExtractionAccumulator& bodies() { return bodies_; }
   SiftMatchingAccumulator& matches() { return matches_; }
+  BodyTrackingAccumulator& tracking() { return tracking_; }  ///< body/tracked: `body_tracking`
+  BodyTrackingAccumulator& cluster() { return cluster_; }    ///< the primary matcher's body: `body_cluster`
   JacobianAccumulator& jacobian() { return jacobian_; }
   TimingAccumulator& timing() { return timing_; }
   RunStatusAccumulator& run() { return run_; }
   const BodyExtractionAccumulator& bodies() const { return bodies_; }
   const SiftMatchingAccumulator& matches() const { return matches_; }
+  const BodyTrackingAccumulator& tracking() const { return tracking_; }
+  const BodyTrackingAccumulator& cluster() const { return cluster_; }
 
   /// "body found 95.0%, around link 100.0%, on link 90.0%; hand matches right 48.7%": the primary matcher over
   /// the body-acquisition probes so far, for a progress log.
   std::string bodyAcquisitionProgress() const;
 
-  /// seed, aborted, phases; collision_detection and collision_detection_moved when their test sets ran;
-  /// body_extraction and sift_matching when they have probes and data; jacobian when
-  /// `grid` (the final batch grid; may be null) and learning probes are there; timing.
+  /// seed, aborted, phases, camera_noise_stddev; body_extraction and sift_matching when they have probes and
+  /// data; body_tracking and body_cluster when they have observations; jacobian when `grid` (the final batch grid;
+  /// may be null) and learning probes are there, with tracked_point when body_tracking has a point on the arm;
+  /// collision_detection and collision_detection_moved when their test sets ran; timing.
   /// @param wall_s the run's wall time so far [s]
   Json toJson(const jacobian::JacobianGrid* grid, double wall_s) const;
   /// toJson() written to `path` whole or not at all (writeFileAtomically). @throws std::runtime_error naming `path`.
@@ -88,6 +105,7 @@ class ExperimentMetrics {
   std::string primary_matcher_;
   BodyExtractionAccumulator bodies_;
   SiftMatchingAccumulator matches_;
+  BodyTrackingAccumulator tracking_, cluster_;
   JacobianAccumulator jacobian_;
   TimingAccumulator timing_;
   RunStatusAccumulator run_;

@@ -7,11 +7,13 @@
 #include "visual_collision_learning/evaluation/held_out_accumulator.h"
 #include "visual_collision_learning/evaluation/prediction_accumulator.h"
 #include "visual_collision_learning/evaluation/sequential_accumulator.h"
+#include "visual_collision_learning/evaluation/surface_point.h"
 #include "visual_collision_learning/jacobian/jacobian_grid.h"
 #include "visual_collision_learning/sim/arm_kinematics.h"
 #include "visual_collision_learning/sim/pinhole_camera.h"
 
 #include <cstdint>
+#include <optional>
 
 namespace visual_collision_learning {
 namespace evaluation {
@@ -24,7 +26,9 @@ namespace evaluation {
 /// held_out_count, prediction_median_rel_error, online_prediction_median_rel_error, online_predictions
 /// (PredictionAccumulator); held_out.{planned, used, median_rel_error, p90_rel_error, median_abs_error_px}
 /// (HeldOutAccumulator); sequential.{commands, used, median_rel_error, p90_rel_error} (SequentialAccumulator);
-/// fixed_point.{median_rel_error, p90_rel_error} (fixedPointErrors); cell_rel_error ([i][j], null where none).
+/// fixed_point.{median_rel_error, p90_rel_error} (fixedPointErrors of the tool tip);
+/// tracked_point.{median_rel_error, p90_rel_error} (fixedPointErrors of the tracked body's mean material point, only
+/// when block() is given one); cell_rel_error ([i][j], null where none).
 /// Errors are dimensionless ratios, NaN (null) when there is nothing to measure.
 class JacobianAccumulator {
  public:
@@ -50,7 +54,10 @@ class JacobianAccumulator {
 
   /// Something to write: learning probes (the grid comes from the caller).
   bool hasData() const { return cells_.probes() > 0; }
-  Json block(const jacobian::JacobianGrid& grid) const;
+  /// @param tracked_point the reference of `tracked_point` (BodyTrackingAccumulator::meanPoint() of body_tracking);
+  ///        nullopt: no `tracked_point` key.
+  Json block(const jacobian::JacobianGrid& grid,
+             const std::optional<MaterialPoint>& tracked_point = std::nullopt) const;
 
  private:
   sim::ArmKinematics kinematics_;

@@ -25,10 +25,10 @@ struct TrueJacobianSample {
   Eigen::Matrix2d J;   ///< exact image Jacobian of that surface point at q [px/rad]
 };
 
-/// The surface point under the body position `body_px` [px] in the after image — its link from `labels`
-/// (CV_8UC1, 1 link 1, 2 link 2), its depth from `depth` (CV_32FC1 [m], the same camera), carried back into its
-/// link's frame at `q_after` — and its exact Jacobian at `q_before` [rad]. nullopt when the rounded pixel is
-/// outside either image, off the arm, or without a finite depth (no surface point to follow).
+/// The material point under the body position `body_px` [px] in the after image — materialPointUnder() through
+/// `camera`, with `labels` (CV_8UC1, 1 link 1, 2 link 2) and `depth` (CV_32FC1 [m], the same camera) and the link
+/// poses of the kinematics at `q_after` — and its exact Jacobian at `q_before` [rad]. nullopt when a posture is
+/// not finite or there is no material point under `body_px` (outside either image, off the arm, no depth).
 std::optional<TrueJacobianSample> trueJacobianSample(const sim::ArmKinematics& kinematics,
                                                      const sim::PinholeCamera& camera, const cv::Mat& labels,
                                                      const cv::Mat& depth, const Eigen::Vector2d& body_px,

@@ -21,10 +21,15 @@ namespace evaluation {
 ///    verdict callback and to metrics().bodies();
 ///  - the primary matcher's body is also joined by command id with the arm's step (kCommandCapacity commands
 ///    pending) → CommandObservation to metrics().jacobian(); if found, with the labels and depth of its frame,
-///    the exact Jacobian of the surface point under it (trueJacobianSample);
+///    the exact Jacobian of the surface point under it (trueJacobianSample); and it goes to metrics().cluster();
+///  - a tracked body (body/tracked) goes to metrics().tracking(): for body_tracking and body_cluster each
+///    observation counts on arrival, and a found one, with the labels, depth and ground truth of its frame, adds
+///    the material point under it (materialPointUnder through the scene's intrinsics and the frame's camera pose,
+///    into the frame's link poses);
 ///  - matches: ground truth and keypoints of the after frame, and everything of the before frame →
-///    HandMatchCounts (evaluateHandMatching, the configured camera's intrinsics and the frame's camera pose).
-/// An observation whose frame leaves the window unjudged is counted in unjudged().
+///    HandMatchCounts (evaluateHandMatching, the configured camera's intrinsics and the frame's camera pose) at
+///    match_tolerance_px and at each of match_tolerances_px.
+/// A judgement whose frame leaves the window before it could be made is counted in unjudged().
 class RunEvaluator {
  public:
   /// Called for each judged body observation, e.g. to publish it.
@@ -41,12 +46,18 @@ class RunEvaluator {
   void addKeypoints(std::int64_t stamp_ns, const std::vector<cv::Point2f>& keypoints);  ///< the frame's, [px]
   /// A body of the primary matcher (ExperimentMetrics::primaryMatcher()) is also joined with its step.
   void addBody(const BodyInput& body);
+  /// A body of the detector's configured matcher (the `body` topic): names the primary matcher if none is
+  /// configured yet (ExperimentMetrics::notePrimaryMatcher), adds its processing time to the timing, then addBody().
+  void addPrimaryBody(const BodyInput& body);
+  /// A body/tracked observation (its matcher is not looked at).
+  void addTrackedBody(const BodyInput& body);
   void addMatches(const MatchesInput& matches);
   void addStep(const StepInput& step);
 
   ExperimentMetrics& metrics() { return metrics_; }
   const ExperimentMetrics& metrics() const { return metrics_; }
-  /// Observations that never met their frame's ground truth (it came too late or not at all).
+  /// Judgements (a body's verdict, its material point, its true Jacobian sample; matches) that never met their
+  /// frame's ground truth (it came too late or not at all); one observation may need several.
   std::size_t unjudged() const { return frames_.droppedWaiters(); }
 
  private:
@@ -55,6 +66,8 @@ class RunEvaluator {
   using CommandJoin = KeyedJoin<std::uint32_t, BodyInput, StepInput>;
 
   void onCommand(const BodyInput& body, const StepInput& step);
+  /// Counts `body` in `points` and, once its frame is there, the material point under it.
+  void followPoint(BodyTrackingAccumulator& points, const BodyInput& body);
   void judgeMatches(const MatchesInput& matches, const FrameJoin::Record& before, const FrameJoin::Record& after);
 
   ExperimentMetrics metrics_;

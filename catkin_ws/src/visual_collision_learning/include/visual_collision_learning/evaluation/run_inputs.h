@@ -25,13 +25,14 @@ struct SharedImage {
 /// One frame's ground truth (ground_truth/state): poses in world.
 struct FrameTruth {
   std::uint32_t id = 0;                                                    ///< the command's id
+  Eigen::Isometry3d link1 = Eigen::Isometry3d::Identity();                 ///< origin at joint 1
   Eigen::Isometry3d link2 = Eigen::Isometry3d::Identity();                 ///< origin at joint 2
   Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();                  ///< link 2's tip
   Eigen::Isometry3d left_camera = Eigen::Isometry3d::Identity();           ///< left optical frame
   std::vector<double> obstacle_distances;  ///< least arm-obstacle distance per obstacle [m]; empty without obstacles
 };
 
-/// One body observation (body, body_detector/compare).
+/// One body observation (body, body_detector/compare, body/tracked).
 struct BodyInput {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   std::int64_t stamp_ns = 0;  ///< the after image's
@@ -39,8 +40,9 @@ struct BodyInput {
   std::uint32_t id = 0;       ///< the command's
   std::string matcher;
   bool found = false;
-  Eigen::Vector2d position_px{kNaN, kNaN};      ///< cluster centroid in the after image [px]
+  Eigen::Vector2d position_px{kNaN, kNaN};      ///< cluster centroid (body/tracked: reference point), after image [px]
   Eigen::Vector2d displacement_px{kNaN, kNaN};  ///< the body's mean displacement [px]
+  double processing_ms = 0;                     ///< the detector's matching, mean shift and selection [ms]
 };
 
 /// The matches one matcher accepted between the frames before and after a command (body_detector/matches).
