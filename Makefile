@@ -7,6 +7,9 @@ SHELL := /bin/bash
 WS       := $(CURDIR)/catkin_ws
 PKG      := visual_collision_learning
 RESULTS  ?= $(CURDIR)/results/latest
+# The same learning under camera noise (issue: a real camera is never noise-free): body tracking and Jacobian.
+NOISE    ?= 3
+RESULTS_NOISE ?= $(CURDIR)/results/latest_noise$(NOISE)
 JOBS     ?= 2
 ROS_PORT ?= 11411
 # catkin needs /usr/bin/python3 (with catkin_pkg) even when another python3 comes first on PATH.
@@ -26,12 +29,20 @@ build: deps
 	  { echo "build failed"; exit 1; }
 
 # The whole experiment, headless, default scene: results/latest/{metrics.json,report.md,figures/,models/}.
+# First body acquisition and the Jacobian at camera noise sigma = $(NOISE) (results/latest_noise$(NOISE)/), then
+# every phase without noise; report.md shows the noisy run's tracking and Jacobian figures beside its own.
+DEMO_LOG := grep --line-buffered -E '\[(body_acquisition|jacobian_learning|jacobian_estimator|body_tracker|collision_learning|evaluator)\]|phase [0-9]|ready|learning (on|off)|FATAL|ERROR|WARN|wrote' || true
 demo: build
-	@rm -f $(RESULTS)/metrics.json $(RESULTS)/report.md
-	@mkdir -p $(RESULTS)
+	@rm -f $(RESULTS)/metrics.json $(RESULTS)/report.md $(RESULTS_NOISE)/metrics.json $(RESULTS_NOISE)/report.md
+	@mkdir -p $(RESULTS) $(RESULTS_NOISE)
+	@echo "== run 1 of 2: body acquisition and Jacobian at camera noise sigma = $(NOISE) -> $(RESULTS_NOISE)"
 	@$(DEVEL) export ROS_MASTER_URI=http://localhost:$(ROS_PORT); \
-	  roslaunch -p $(ROS_PORT) $(PKG) experiment.launch results_dir:=$(RESULTS) 2>&1 | \
-	  grep --line-buffered -E '\[(body_acquisition|jacobian_learning|jacobian_estimator|collision_learning|evaluator)\]|phase [0-9]|ready|learning (on|off)|FATAL|ERROR|WARN|wrote' || true
+	  roslaunch -p $(ROS_PORT) $(PKG) experiment.launch results_dir:=$(RESULTS_NOISE) noise:=$(NOISE) \
+	    phases:=body_acquisition,jacobian_learning 2>&1 | $(DEMO_LOG)
+	@test -s $(RESULTS_NOISE)/metrics.json || { echo "demo: the noisy run wrote no metrics to $(RESULTS_NOISE): see the log above"; exit 1; }
+	@echo "== run 2 of 2: every phase, the scene's own camera noise -> $(RESULTS)"
+	@$(DEVEL) export ROS_MASTER_URI=http://localhost:$(ROS_PORT); \
+	  roslaunch -p $(ROS_PORT) $(PKG) experiment.launch results_dir:=$(RESULTS) compare:=$(RESULTS_NOISE) 2>&1 | $(DEMO_LOG)
 	@test -s $(RESULTS)/report.md || { echo "demo: no report written to $(RESULTS): see the log above"; exit 1; }
 	@echo; cat $(RESULTS)/report.md
 

@@ -85,6 +85,8 @@ endforeach()
 # --- Thin ROS wrappers -------------------------------------------------------------------------
 add_library(${PROJECT_NAME}_nodelets
   src/nodelets/body_detector_nodelet.cpp
+  src/nodelets/body_tracker_nodelet.cpp
+  src/nodelets/body_tracking_conversions.cpp
   src/nodelets/collision_conversions.cpp
   src/nodelets/collision_learner_nodelet.cpp
   src/nodelets/collision_params.cpp

@@ -16,6 +16,12 @@
     <description>Pairs features before and after each small command, matches them, clusters [v; p] by mean
       shift and publishes the cluster that moved most as the body (paper Sec. 3.1).</description>
   </class>
+  <class name="visual_collision_learning/BodyTracker"
+         type="visual_collision_learning::BodyTrackerNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>Learns a model of one rigid part of the arm from the body clusters of body acquisition and
+      publishes that part's reference point for every command on body/tracked, found by voting in each frame.</description>
+  </class>
   <class name="visual_collision_learning/JacobianEstimator"
          type="visual_collision_learning::JacobianEstimatorNodelet"
          base_class_type="nodelet::Nodelet">

@@ -2,6 +2,7 @@
 # Units: radians, seconds, pixels.
 experiment_driver:
   seed: 1                     # every random draw of the run follows from it; written to metrics.json
+  body_source: tracked        # the body the learners follow, which the Jacobian sweep waits for (cluster: `body`)
   step_timeout: 10.0
   body_acquisition:           # paper Sec. 4.2: P random postures, one small random command at each
     poses: 116
@@ -39,6 +40,8 @@ jacobian_estimator:
   assign_tolerance: 0.001     # a sample belongs to a node when its command starts within this of it [rad]
   min_samples: 3
   max_condition: 1000.0
+  max_joint_step: 0.2         # larger commands reposition the arm and are no samples [rad]
+  body_source: tracked        # learn from body/tracked, one part of the arm (cluster: the paper's `body`)
   online:                     # beyond the paper: Broyden updates from every command off the grid
     enabled: true
     alpha: 0.5
@@ -76,8 +79,26 @@ body_detector:
     dedup_px: 2.0             # the same descriptor (within dedup_distance) within 2 px is kept once
     dedup_distance: 150.0
 
+body_tracker:                 # beyond the paper (its Sec. 4.5 failure 1): one part of the arm, found in every frame
+  learn_phase: body_acquisition   # the model is built from that phase's body clusters when it ends
+  stamp_tolerance: 0.0        # [s] between a step and its image
+  learner:
+    min_frames: 10            # body observations on one part needed for a model
+    min_alignment_inliers: 6  # a body cluster joins the part when this many of its features agree with it
+    min_support: 2            # features seen on the part only once are dropped
+    max_entries: 2000
+  localization:
+    ratio: 0.8                # Lowe's ratio, model to frame
+    max_descriptor_distance: 300.0
+    vote_radius_px: 15.0      # votes for the reference point within this agree (SIFT orientations: ~10 deg)
+    vote_angle_deg: 30.0
+    inlier_px: 3.0            # after the similarity fit, a feature within this of its place agrees
+    min_votes: 4
+    max_scale_change: 1.3
+
 collision_learner:            # paper Sec. 3.3: switched state-transition models, collision-relevant features
   learning: false             # the driver switches it on for learning and off for the test sets
+  body_source: tracked        # follow body/tracked (cluster: the paper's motion cluster, `body`)
   max_joint_step: 0.2         # larger commands reposition the arm: no transition is assessed [rad]
   stamp_tolerance: 0.0        # [s] between a step and its image (a camera's latency on a real arm)
   recognizers: [consistent, paper]   # the first is the default; both run on every image
@@ -118,5 +139,8 @@ collision_learner:            # paper Sec. 3.3: switched state-transition models
 
 evaluator:
   near_link_px: 15.0          # "around the link"
-  match_tolerance_px: 3.0     # a hand match within 3 px of the true position is a success
+  match_tolerance_px: 3.0     # a hand match within 3 px of the true position is a success: Table 2's headline
+                              # (the old reference; the evaluator's own, though it equals body_detector's
+                              # guided_radius_px: nothing ties the two)
+  match_tolerances_px: [1.0, 2.0, 3.0]   # Table 2 again at each (sift_matching.at_px), each in (0, 50) px
   contact_distance: 0.01      # [m] an image shows a collision when the arm is this close to an obstacle

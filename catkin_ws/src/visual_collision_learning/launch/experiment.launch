@@ -1,5 +1,6 @@
 <launch>
-  <!-- The whole experiment in one nodelet manager: simulator, SIFT, body detector, driver, evaluator.
+  <!-- The whole experiment in one nodelet manager: simulator, SIFT, body detector and tracker, Jacobian estimator,
+       collision learner, driver, evaluator.
        make demo runs this headless with the default scene. -->
   <arg name="scene" default="$(find visual_collision_learning)/config/scenes/default.yaml"/>
   <arg name="config" default="$(find visual_collision_learning)/config/experiment.yaml"/>
@@ -8,6 +9,8 @@
   <arg name="rviz" default="false"/>
   <arg name="phases" default="all" doc="comma-separated phase names, or all"/>
   <arg name="seed" default="1"/>
+  <arg name="compare" default="" doc="comma-separated results dirs of other runs (e.g. another noise level) shown beside this one in report.md"/>
+  <arg name="noise" default="" doc="camera noise stddev [grey levels] over the scene's simulation/pixel_noise_stddev; empty: the scene's"/>
   <arg name="manager" default="vcl_manager"/>
 
   <!-- One section per nodelet, named as the nodelet: each becomes that nodelet's private namespace. -->
@@ -17,6 +20,7 @@
     <arg name="scene" value="$(arg scene)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="noise" value="$(arg noise)"/>
   </include>
 
   <node pkg="nodelet" type="nodelet" name="feature_extractor"
@@ -24,6 +28,10 @@
   <node pkg="nodelet" type="nodelet" name="body_detector"
         args="load visual_collision_learning/BodyDetector $(arg manager) --no-bond" output="screen">
     <param name="noise_store_path" value="$(arg results_dir)/models/noise_features.yml"/>
+  </node>
+  <node pkg="nodelet" type="nodelet" name="body_tracker"
+        args="load visual_collision_learning/BodyTracker $(arg manager) --no-bond" output="screen">
+    <param name="model_path" value="$(arg results_dir)/models/body_model.yml"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="jacobian_estimator"
         args="load visual_collision_learning/JacobianEstimator $(arg manager) --no-bond" output="screen">
@@ -40,6 +48,7 @@
         args="load visual_collision_learning/Evaluator $(arg manager) --no-bond" output="screen">
     <param name="results_dir" value="$(arg results_dir)"/>
     <rosparam command="load" file="$(arg scene)" ns="scene"/>
+    <param if="$(eval noise != '')" name="scene/simulation/pixel_noise_stddev" value="$(arg noise)"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="experiment_driver"
         args="load visual_collision_learning/ExperimentDriver $(arg manager) --no-bond" output="screen">
@@ -51,11 +60,12 @@
   <!-- Waits for metrics.json, writes report.md and figures, prints the tables, then ends the launch. -->
   <node pkg="visual_collision_learning" type="make_report.py" name="report" output="screen" required="true">
     <param name="results_dir" value="$(arg results_dir)"/>
+    <param name="compare_results_dirs" value="$(arg compare)"/>
   </node>
 
   <!-- rosbag needs the folder before the evaluator makes it: the prefix makes it first. -->
   <node if="$(arg record)" pkg="rosbag" type="record" name="record"
         launch-prefix="bash -c 'mkdir -p $(arg results_dir) &amp;&amp; exec &quot;$0&quot; &quot;$@&quot;'"
-        args="-O $(arg results_dir)/experiment.bag arm/command arm/step joint_states features body collision_state experiment/status
+        args="-O $(arg results_dir)/experiment.bag arm/command arm/step joint_states features body body/tracked collision_state experiment/status
               stereo/left/image_raw stereo/left/camera_info"/>
 </launch>

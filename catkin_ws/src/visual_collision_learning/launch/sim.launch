@@ -5,6 +5,7 @@
   <arg name="manager" default="vcl_manager"/>
   <arg name="start_manager" default="true" doc="false: load into an existing manager named $(arg manager)"/>
   <arg name="stop_at_contact" default="false"/>
+  <arg name="noise" default="" doc="camera noise stddev [grey levels] over the scene's; empty: the scene's"/>
 
   <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager"
         output="screen" required="true"/>
@@ -13,6 +14,7 @@
         args="load visual_collision_learning/Simulator $(arg manager) --no-bond" output="screen">
     <rosparam command="load" file="$(arg scene)"/>
     <param name="simulation/stop_at_contact" value="$(arg stop_at_contact)"/>
+    <param if="$(eval noise != '')" name="simulation/pixel_noise_stddev" value="$(arg noise)"/>
   </node>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"

@@ -25,6 +25,9 @@ void JacobianEstimatorConfig::validate() const {
   if (min_samples < 2 || min_samples > 1000) {
     throw ConfigError("jacobian_estimator.min_samples", mustBe("in [2, 1000]", min_samples));
   }
+  if (!(max_joint_step_rad > 0.0 && max_joint_step_rad <= M_PI)) {
+    throw ConfigError("jacobian_estimator.max_joint_step", mustBe("in (0, pi] [rad]", max_joint_step_rad));
+  }
   cell.validate();
   online.validate();
 }
@@ -59,7 +62,7 @@ JacobianLearnResult JacobianEstimator::learn(const Eigen::Vector2d& q_before, co
   JacobianLearnResult result;
   const Eigen::Vector2d& q = q_before;
   const Eigen::Vector2d dq = q_after - q;
-  if (dq.norm() < kMinMotionRad) return result;
+  if (dq.norm() < kMinMotionRad || !(dq.cwiseAbs().maxCoeff() <= config_.max_joint_step_rad)) return result;
   result.sample = true;
 
   JacobianPredictionRecord& prediction = result.prediction;

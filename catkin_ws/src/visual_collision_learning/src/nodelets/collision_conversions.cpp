@@ -18,6 +18,16 @@ sensor_msgs::ImageConstPtr ImageBuffer::get(const ros::Time& stamp) const {
   return it == images_.end() ? nullptr : it->second;
 }
 
+collision::BodyReading toBodyReading(const BodyObservation& msg) {
+  collision::BodyReading r;
+  r.id = msg.id;
+  r.found = msg.found;
+  r.position_px = Eigen::Vector2d(msg.position.x, msg.position.y);
+  if (r.found) r.before_px = r.position_px - Eigen::Vector2d(msg.displacement.x, msg.displacement.y);
+  r.members.assign(msg.members.begin(), msg.members.end());
+  return r;
+}
+
 collision::StepInput toStepInput(const vision::FeatureSet& before, const vision::FeatureSet& after,
                                  const vision::StepInfo& step, const std::optional<collision::BodyReading>& body) {
   collision::StepInput in;
@@ -26,6 +36,7 @@ collision::StepInput toStepInput(const vision::FeatureSet& before, const vision:
   if (body && body->found) {
     in.body_after.known = true;
     in.body_after.position_px = body->position_px;
+    if (body->before_px && body->before_px->allFinite()) in.body_before = {true, *body->before_px};
   }
   in.q_before = step.q_before;
   in.q_after = step.q_after;

@@ -3,6 +3,7 @@
 // The collision learner's messages: its StepInput from the paired frames, step and body; collision_state
 // from its StepReport; the memory's rviz markers from depth; a small buffer of images by stamp.
 
+#include "visual_collision_learning/BodyObservation.h"
 #include "visual_collision_learning/CollisionState.h"
 #include "visual_collision_learning/collision/collision_learner.h"
 #include "visual_collision_learning/collision/step_assembler.h"
@@ -28,6 +29,9 @@ class ImageBuffer {
   std::size_t capacity_;
   std::map<ros::Time, sensor_msgs::ImageConstPtr> images_;
 };
+
+/// A body observation as the learner's StepAssembler takes it; before_px is set for a found body.
+collision::BodyReading toBodyReading(const BodyObservation& msg);
 
 /// The learner's input for one paired command: commanded dq, joint readings, the body observation if any.
 collision::StepInput toStepInput(const vision::FeatureSet& before, const vision::FeatureSet& after,

@@ -1,12 +1,12 @@
 // The collision learner (paper Sec. 3.3): for every command, the state-transition models' predictions of the
 // body against what was seen, the responsible model, and, when the static model takes over, the features
-// that emerged, memorised; every image is searched for memorised features. It reads features, steps, body
-// observations and the Jacobian grid only, so it runs on a real arm's camera and joint topics unchanged.
+// that emerged, memorised; every image is searched for memorised features. It reads features, steps, the body
+// (`body/tracked` by default) and the Jacobian grid only, so it runs on a real arm's camera and joint topics unchanged.
+#include "body_tracking_conversions.h"  // readBodyTopic, and the ParamReader
 #include "collision_conversions.h"
 #include "collision_params.h"
 #include "feature_conversions.h"
 #include "jacobian_conversions.h"
-#include "param_reader.h"
 
 #include "visual_collision_learning/BodyObservation.h"
 #include "visual_collision_learning/FeatureFrame.h"
@@ -62,7 +62,7 @@ class CollisionLearnerNodelet : public nodelet::Nodelet {
 void CollisionLearnerNodelet::onInit() {
   ros::NodeHandle& nh = getNodeHandle();
   ros::NodeHandle& pnh = getPrivateNodeHandle();
-  std::string load_path;
+  std::string load_path, body_topic;
   double max_probe_step = 0.2, stamp_tolerance = 0.0;
   try {
     ParamReader p = ParamReader::fromNodeHandle(pnh);
@@ -75,6 +75,7 @@ void CollisionLearnerNodelet::onInit() {
     p.get("noise_store_path", noise_store_path_);
     p.get("memory_path", memory_path_);
     p.get("load_memory", load_path);
+    body_topic = readBodyTopic(p);
     p.rejectUnknown();
     learner_ = std::make_unique<collision::CollisionLearner>(config_, std::make_shared<jacobian::JacobianGrid>(),
                                                              std::make_shared<vision::NoiseFeatureStore>());
@@ -109,10 +110,9 @@ void CollisionLearnerNodelet::onInit() {
     assembler_->addStep(toStepInfo(*m));
     process();
   });
-  body_sub_ = nh.subscribe<BodyObservation>("body", 50, [this](const BodyObservationConstPtr& m) {
+  body_sub_ = nh.subscribe<BodyObservation>(body_topic, 50, [this](const BodyObservationConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    assembler_->addBody({m->id, static_cast<bool>(m->found), Eigen::Vector2d(m->position.x, m->position.y),
-                         std::vector<int>(m->members.begin(), m->members.end())});
+    assembler_->addBody(toBodyReading(*m));
     process();
   });
   grid_sub_ = nh.subscribe<JacobianGrid>("jacobian_grid", 1, [this](const JacobianGridConstPtr& m) {

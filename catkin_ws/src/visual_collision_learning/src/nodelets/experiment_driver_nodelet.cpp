@@ -1,6 +1,7 @@
 // Runs the experiment's phases (experiment/phase.h; config/experiment.yaml, one section per phase) in a
 // thread of their own, through the ports over ROS (ros_experiment_ports.h). It may know the scene, to
 // lay out test sets and obstacles, but never feeds ground truth to a learner.
+#include "body_tracking_conversions.h"
 #include "param_reader.h"
 #include "ros_experiment_ports.h"
 #include "scene_params.h"
@@ -84,6 +85,7 @@ void ExperimentDriverNodelet::onInit() {
   experiment::JointLimits limits;
   sim::SceneConfig scene;
   double step_timeout = 10.0;
+  std::string tracked_topic;
   try {
     ParamReader p = ParamReader::fromNodeHandle(pnh);
     int seed = 1;
@@ -95,6 +97,7 @@ void ExperimentDriverNodelet::onInit() {
     names = experiment::parsePhaseList(phases);
     p.get("step_timeout", step_timeout);
     if (!(step_timeout > 0)) throw ParamError(p.fullName("step_timeout") + ": must be > 0 s");
+    tracked_topic = readBodyTopic(p);  // the body the learners follow: the Jacobian sweep waits for it
     // The arm's joint limits: the scene's, for the simulator. The learners never get the scene.
     ParamReader scene_params = p.child("scene");
     scene = readScene(scene_params);
@@ -116,7 +119,7 @@ void ExperimentDriverNodelet::onInit() {
     throw;
   }
   arm_ = std::make_unique<RosArmPort>(nh, limits, step_timeout, stop_);
-  perception_ = std::make_unique<RosPerceptionPort>(nh, stop_);
+  perception_ = std::make_unique<RosPerceptionPort>(nh, tracked_topic, stop_);
   scene_ = std::make_unique<RosScenePort>(nh, scene);
   progress_ = std::make_unique<RosProgressPort>(nh, "ros.visual_collision_learning." + getName(), names, seed_, *arm_);
   thread_ = std::thread(&ExperimentDriverNodelet::run, this);

@@ -1,7 +1,8 @@
 // Image-Jacobian grid (paper Sec. 3.2): every body observation of a small command started on a grid node
 // is a sample (dq from the joint readings, dx from the body's motion); each node's J is the least-squares
 // fit of its samples. Optionally the grid keeps learning from every later command (Broyden). Reads only
-// `arm/step` and `body`: it works on a real arm the same way. The learning is jacobian::JacobianEstimator.
+// `arm/step` and the body (`body/tracked` by default, `body_source`): it works on a real arm the same way.
+#include "body_tracking_conversions.h"
 #include "jacobian_conversions.h"
 #include "param_reader.h"
 
@@ -61,7 +62,7 @@ void JacobianEstimatorNodelet::onInit() {
   ros::NodeHandle& pnh = getPrivateNodeHandle();
   jacobian::JacobianEstimatorConfig config;
   jacobian::JacobianGridSpec& spec = config.grid;
-  std::string load_path;
+  std::string load_path, body_topic;
   try {
     ParamReader p = ParamReader::fromNodeHandle(pnh);
     ParamReader g = p.child("grid");
@@ -86,6 +87,8 @@ void JacobianEstimatorNodelet::onInit() {
     p.get("min_samples", config.min_samples);
     if (config.min_samples < 2 || config.min_samples > 1000) throw ParamError(p.fullName("min_samples") + ": must be in [2, 1000]");
     p.get("max_condition", config.cell.max_condition);
+    p.get("max_joint_step", config.max_joint_step_rad);
+    body_topic = readBodyTopic(p);
     config.cell.validate();
     ParamReader online = p.child("online");
     online.get("enabled", config.online_enabled);
@@ -128,7 +131,7 @@ void JacobianEstimatorNodelet::onInit() {
     std::lock_guard<std::mutex> lock(mutex_);
     join_.put<0>(m->id, m);
   });
-  body_sub_ = nh.subscribe<BodyObservation>("body", 50, [this](const BodyObservationConstPtr& m) {
+  body_sub_ = nh.subscribe<BodyObservation>(body_topic, 50, [this](const BodyObservationConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     join_.put<1>(m->id, m);
   });

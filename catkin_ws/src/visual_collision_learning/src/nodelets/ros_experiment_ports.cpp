@@ -62,20 +62,9 @@ experiment::ArmStep RosArmPort::move(const Eigen::Vector2d& q, Mode mode) {
   return out;
 }
 
-RosPerceptionPort::RosPerceptionPort(ros::NodeHandle& nh, const std::atomic<bool>& stop)
-    : bodies_(stop), collisions_(stop), stop_(stop) {
-  collision_sub_ = nh.subscribe<CollisionState>("collision_state", 50,
-                                                [this](const CollisionStateConstPtr& m) { collisions_.put(m->id, m); });
-  set_learning_ = nh.serviceClient<std_srvs::SetBool>("collision_learner/set_learning");
-  body_sub_ = nh.subscribe<BodyObservation>("body", 50, [this](const BodyObservationConstPtr& m) { bodies_.put(m->id, m); });
-  grid_sub_ = nh.subscribe<JacobianGrid>("jacobian_grid", 1, [this](const JacobianGridConstPtr& m) {
-    std::lock_guard<std::mutex> lock(grid_mutex_);
-    grid_ = m;
-  });
-}
+namespace {
 
-std::optional<experiment::BodySighting> RosPerceptionPort::body(std::uint32_t command_id, double timeout_s) {
-  const BodyObservationConstPtr m = bodies_.take(command_id, timeout_s);
+std::optional<experiment::BodySighting> toSighting(const BodyObservationConstPtr& m) {
   if (!m) return std::nullopt;
   experiment::BodySighting b;
   b.id = m->id;
@@ -83,6 +72,30 @@ std::optional<experiment::BodySighting> RosPerceptionPort::body(std::uint32_t co
   b.position = Eigen::Vector2d(m->position.x, m->position.y);
   b.reason = m->reason;
   return b;
+}
+
+}  // namespace
+
+RosPerceptionPort::RosPerceptionPort(ros::NodeHandle& nh, const std::string& tracked_topic, const std::atomic<bool>& stop)
+    : bodies_(stop), tracked_(stop), collisions_(stop), stop_(stop) {
+  collision_sub_ = nh.subscribe<CollisionState>("collision_state", 50,
+                                                [this](const CollisionStateConstPtr& m) { collisions_.put(m->id, m); });
+  set_learning_ = nh.serviceClient<std_srvs::SetBool>("collision_learner/set_learning");
+  body_sub_ = nh.subscribe<BodyObservation>("body", 50, [this](const BodyObservationConstPtr& m) { bodies_.put(m->id, m); });
+  tracked_sub_ = nh.subscribe<BodyObservation>(tracked_topic, 50,
+                                               [this](const BodyObservationConstPtr& m) { tracked_.put(m->id, m); });
+  grid_sub_ = nh.subscribe<JacobianGrid>("jacobian_grid", 1, [this](const JacobianGridConstPtr& m) {
+    std::lock_guard<std::mutex> lock(grid_mutex_);
+    grid_ = m;
+  });
+}
+
+std::optional<experiment::BodySighting> RosPerceptionPort::body(std::uint32_t command_id, double timeout_s) {
+  return toSighting(bodies_.take(command_id, timeout_s));
+}
+
+std::optional<experiment::BodySighting> RosPerceptionPort::trackedBody(std::uint32_t command_id, double timeout_s) {
+  return toSighting(tracked_.take(command_id, timeout_s));
 }
 
 jacobian::JacobianGridSpec RosPerceptionPort::jacobianGrid(double timeout_s) {

@@ -65,21 +65,24 @@ class RosArmPort : public experiment::ArmPort {
 
 class RosPerceptionPort : public experiment::PerceptionPort {
  public:
-  RosPerceptionPort(ros::NodeHandle& nh, const std::atomic<bool>& stop);
+  /// `tracked_topic`: the body the learners follow ("body/tracked", or "body" for the motion cluster).
+  RosPerceptionPort(ros::NodeHandle& nh, const std::string& tracked_topic, const std::atomic<bool>& stop);
   std::optional<experiment::BodySighting> body(std::uint32_t command_id, double timeout_s) override;
+  std::optional<experiment::BodySighting> trackedBody(std::uint32_t command_id, double timeout_s) override;
   jacobian::JacobianGridSpec jacobianGrid(double timeout_s) override;
   std::optional<experiment::CollisionSighting> collision(std::uint32_t command_id, double timeout_s) override;
   void setCollisionLearning(bool enabled) override;
   bool connected() const { return body_sub_.getNumPublishers() > 0; }
   void wakeAll() {
     bodies_.wakeAll();
+    tracked_.wakeAll();
     collisions_.wakeAll();
   }
 
  private:
-  ros::Subscriber body_sub_, grid_sub_, collision_sub_;
+  ros::Subscriber body_sub_, tracked_sub_, grid_sub_, collision_sub_;
   ros::ServiceClient set_learning_;
-  IdMailbox<BodyObservation> bodies_;
+  IdMailbox<BodyObservation> bodies_, tracked_;
   IdMailbox<CollisionState> collisions_;
   std::mutex grid_mutex_;
   JacobianGridConstPtr grid_;

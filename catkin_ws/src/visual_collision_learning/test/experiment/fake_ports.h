@@ -57,6 +57,8 @@ class FakePerception : public PerceptionPort {
     b.found = true;
     return b;
   }
+  /// The same answers as body(), in the same `asked` list.
+  std::optional<BodySighting> trackedBody(std::uint32_t id, double timeout_s) override { return body(id, timeout_s); }
   jacobian::JacobianGridSpec jacobianGrid(double timeout_s) override {
     if (!has_grid) throw PortError("no jacobian_grid within " + std::to_string(timeout_s) + " s");
     return grid;

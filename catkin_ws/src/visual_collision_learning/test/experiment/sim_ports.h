@@ -78,6 +78,9 @@ class VisionPerception : public ex::PerceptionPort {
     b.reason = r.reason;
     return b;
   }
+  std::optional<ex::BodySighting> trackedBody(std::uint32_t, double) override {
+    throw ex::PortError("body_acquisition follows the motion cluster");
+  }
   visual_collision_learning::jacobian::JacobianGridSpec jacobianGrid(double) override {
     throw ex::PortError("body_acquisition needs no grid");
   }

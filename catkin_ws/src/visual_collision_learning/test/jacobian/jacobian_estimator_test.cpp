@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// 3 x 3 nodes at 0, 1, 2 rad on both joints; assign tolerance 0.25 rad (exact in binary), 3 samples per cell.
+/// 3 x 3 nodes at 0, 1, 2 rad on both joints; assign tolerance 0.25 rad (exact in binary), 3 samples per cell,
+/// commands up to 0.5 rad.
 jac::JacobianEstimatorConfig smallConfig() {
   jac::JacobianEstimatorConfig c;
   c.grid.n1 = 3;
@@ -27,6 +28,7 @@ jac::JacobianEstimatorConfig smallConfig() {
   c.grid.q_max = Eigen::Vector2d(2.0, 2.0);
   c.assign_tolerance_rad = 0.25;
   c.min_samples = 3;
+  c.max_joint_step_rad = 0.5;  // the tests move by up to 0.2 rad, and 2.2 - 2.0 > 0.2 in binary
   return c;
 }
 
@@ -93,6 +95,14 @@ TEST(JacobianEstimator, ConfigOutOfRangeNamesTheParameter) {
   c = smallConfig();
   c.online.alpha = 1.5;
   EXPECT_THROW(jac::JacobianEstimator{c}, jac::ConfigError);
+  c = smallConfig();
+  c.max_joint_step_rad = 0.0;
+  try {
+    jac::JacobianEstimator e(c);
+    FAIL() << "no exception";
+  } catch (const jac::ConfigError& error) {
+    EXPECT_EQ(error.parameter(), "jacobian_estimator.max_joint_step");
+  }
   EXPECT_NO_THROW(jac::JacobianEstimator{smallConfig()});
 }
 
@@ -143,6 +153,18 @@ TEST(JacobianEstimator, CommandThatDidNotMoveIsNoSample) {
   // 1e-10 rad is below the 1e-9 rad of a move; 1e-8 rad is a move.
   EXPECT_FALSE(e.learn(q, q + Eigen::Vector2d(1e-10, 0.0), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()).sample);
   EXPECT_TRUE(e.learn(q, q + Eigen::Vector2d(1e-8, 0.0), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()).sample);
+}
+
+TEST(JacobianEstimator, RepositioningMoveIsNoSample) {
+  jac::JacobianEstimatorConfig c = smallConfig();
+  c.max_joint_step_rad = 0.2;
+  jac::JacobianEstimator e(c);
+  const Eigen::Vector2d q(1.0, 1.0);
+  // A tracked body is seen across every command; one that moves a joint by more than 0.2 rad is no test move.
+  EXPECT_FALSE(probe(e, q, Eigen::Vector2d(0.0, -0.25)).sample);
+  EXPECT_TRUE(e.nodeDq(4).empty());
+  EXPECT_TRUE(probe(e, q, Eigen::Vector2d(0.0, -0.2)).sample);
+  EXPECT_EQ(e.nodeDq(4).size(), 1u);
 }
 
 TEST(JacobianEstimator, CellIsEstimatedOnceItHoldsMinSamplesAndReestimatedAfterwards) {

@@ -13,11 +13,14 @@
 namespace visual_collision_learning {
 namespace collision {
 
-/// The body detector's observation of a command, as the learner needs it.
+/// The observation of a command's body (the tracked point or the motion cluster), as the learner needs it.
 struct BodyReading {
   std::uint32_t id = 0;
   bool found = false;
-  Eigen::Vector2d position_px = Eigen::Vector2d::Zero();
+  Eigen::Vector2d position_px = Eigen::Vector2d::Zero();  ///< after the command
+  /// Where the same observation puts the body before the command (its position less its displacement), when
+  /// found: x(t) of the one part it saw, not whatever part the previous observation saw.
+  std::optional<Eigen::Vector2d> before_px;
   std::vector<int> members;  ///< the body cluster's keypoints, indices into the after frame
 };
 

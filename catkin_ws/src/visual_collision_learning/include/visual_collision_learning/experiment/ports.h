@@ -70,8 +70,12 @@ struct CollisionSighting {
 class PerceptionPort {
  public:
   virtual ~PerceptionPort() = default;
-  /// The body observation of command `command_id`; std::nullopt when none arrives within timeout_s [s].
+  /// The motion cluster (paper Eq. 1-2, `body`) of command `command_id`; std::nullopt when none arrives within
+  /// timeout_s [s].
   virtual std::optional<BodySighting> body(std::uint32_t command_id, double timeout_s) = 0;
+  /// The body the learners follow for command `command_id` (`body/tracked`, the tracked reference point, unless
+  /// configured otherwise); a phase that feeds a learner waits for this one. std::nullopt when none arrives in time.
+  virtual std::optional<BodySighting> trackedBody(std::uint32_t command_id, double timeout_s) = 0;
   /// The joint-space grid the Jacobian estimator learns (its n1 x n2 and joint range), so that the sweep
   /// visits exactly its nodes. @throws PortError when the estimator does not announce it within timeout_s.
   virtual jacobian::JacobianGridSpec jacobianGrid(double timeout_s) = 0;

@@ -22,6 +22,9 @@ struct JacobianEstimatorConfig {
   /// in (0, 0.5).
   double assign_tolerance_rad = 1e-3;
   int min_samples = 4;       ///< a node's cell is (re-)estimated from the moment it holds this many samples; [2, 1000]
+  /// Commands that moved a joint by more than this are no samples [rad], in (0, pi]: Eq. 3 is a linearisation
+  /// over small test displacements, and a tracked body is also seen across repositioning moves.
+  double max_joint_step_rad = 0.2;
   CellJacobianParams cell;   ///< the least-squares fit of each cell (estimateCellJacobian)
   bool online_enabled = false;  ///< keep an OnlineJacobianGrid copy that learns from every sample off the nodes
   OnlineJacobianParams online;  ///< its Broyden updates (used only when online_enabled)

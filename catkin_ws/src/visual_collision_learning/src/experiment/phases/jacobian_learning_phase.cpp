@@ -75,7 +75,7 @@ void JacobianLearningPhase::run(PhaseContext& context) {
   context.progress.report(progress);
   auto probe = [&](const std::string& set, const Eigen::Vector2d& dq) {
     const ArmStep step = context.arm.move(dq, ArmPort::Mode::kRelative);
-    if (!context.perception.body(step.id, config_.body_timeout)) {
+    if (!context.perception.trackedBody(step.id, config_.body_timeout)) {
       context.progress.warn(set + ": no body observation for command " + std::to_string(step.id));
     }
     progress.probe_set = set;

@@ -1,0 +1,174 @@
+// Body tracking (beyond the paper, its Sec. 4.5 failure 1): learns vision::BodyModel, one rigid part of the arm,
+// from the body clusters of body acquisition (`body` members in their `features` frame) and from then on
+// publishes that part's reference point for every command on `body/tracked`, found in each frame by voting.
+// Reads features, body, arm/step and experiment/status only: it works on a real arm's camera too.
+#include "body_tracking_conversions.h"
+#include "feature_conversions.h"
+
+#include "visual_collision_learning/ExperimentStatus.h"
+#include "visual_collision_learning/common/message_join.h"
+#include "visual_collision_learning/vision/command_frame_pairer.h"
+
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+namespace visual_collision_learning {
+
+namespace {
+
+/// A frame's features and the header of the image they came from.
+struct Frame {
+  std_msgs::Header header;
+  vision::FeatureSet features;
+};
+using FramePtr = std::shared_ptr<const Frame>;
+
+}  // namespace
+
+class BodyTrackerNodelet : public nodelet::Nodelet {
+ private:
+
+  void onInit() override;
+  void track();
+  void buildModel();
+
+  ros::Subscriber features_sub_, step_sub_, body_sub_, status_sub_;
+  ros::Publisher tracked_pub_;
+
+  std::mutex mutex_;
+  std::string model_path_, learn_phase_;
+  std::unique_ptr<vision::BodyModelLearner> learner_;
+  std::optional<vision::BodyTracker> tracker_;  // empty until a model is learnt or loaded
+  std::unique_ptr<vision::CommandFramePairer<Frame>> pairer_;
+  // Training: a body cluster waits for its frame's features (or they for it), joined by stamp.
+  std::unique_ptr<KeyedJoin<std::int64_t, FramePtr, BodyObservationConstPtr>> training_;
+};
+
+void BodyTrackerNodelet::onInit() {
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  std::string load_path;
+  double stamp_tolerance = 0.0, joint_tolerance = 1e-6;
+  vision::BodyLocalizationParams localization;
+  try {
+    ParamReader p = ParamReader::fromNodeHandle(pnh);
+    localization = readBodyLocalizationParams(p.child("localization"));
+    learner_ = std::make_unique<vision::BodyModelLearner>(readBodyModelLearnerConfig(p.child("learner"), localization));
+    learn_phase_ = "body_acquisition";
+    p.get("learn_phase", learn_phase_);
+    if (learn_phase_.empty()) throw ParamError(p.fullName("learn_phase") + ": must name the phase whose bodies train the model");
+    p.get("stamp_tolerance", stamp_tolerance);
+    p.get("joint_tolerance", joint_tolerance);
+    if (!(stamp_tolerance >= 0 && stamp_tolerance < 10)) throw ParamError(p.fullName("stamp_tolerance") + ": must be in [0, 10) s");
+    if (!(joint_tolerance >= 0 && joint_tolerance < 0.1)) throw ParamError(p.fullName("joint_tolerance") + ": must be in [0, 0.1) rad");
+    p.get("model_path", model_path_);
+    p.get("load_model", load_path);
+    p.rejectUnknown();
+  } catch (const std::exception& e) {
+    NODELET_FATAL("invalid parameter %s", e.what());
+    throw;
+  }
+  if (!load_path.empty()) {
+    try {
+      tracker_.emplace(vision::BodyModel::load(load_path, localization));
+      NODELET_INFO("loaded the body model %s: %zu features", load_path.c_str(), tracker_->model().size());
+    } catch (const std::exception& e) {
+      // The file stays as it is; the model is learnt again from this run's body acquisition.
+      NODELET_ERROR("%s; learning the body model from body acquisition", e.what());
+    }
+  }
+  pairer_ = std::make_unique<vision::CommandFramePairer<Frame>>(
+      static_cast<std::int64_t>(stamp_tolerance * 1e9), joint_tolerance);
+  training_ = std::make_unique<KeyedJoin<std::int64_t, FramePtr, BodyObservationConstPtr>>(
+      32, JoinRetention::kRelease, [this](std::int64_t, const auto& r) {
+        const BodyObservation& body = *r.template get<1>();
+        std::vector<int> members(body.members.begin(), body.members.end());
+        try {
+          learner_->add(r.template get<0>()->features, members);
+        } catch (const std::exception& e) {
+          NODELET_ERROR_THROTTLE(1.0, "body %u not used for the body model: %s", body.id, e.what());
+        }
+      });
+
+  tracked_pub_ = nh.advertise<BodyObservation>("body/tracked", 50);
+  features_sub_ = nh.subscribe<FeatureFrame>("features", 10, [this](const FeatureFrameConstPtr& msg) {
+    auto frame = std::make_shared<Frame>();
+    frame->header = msg->header;
+    try {
+      frame->features = fromMessage(*msg);
+    } catch (const std::exception& e) {
+      NODELET_ERROR_THROTTLE(1.0, "bad FeatureFrame: %s", e.what());
+      return;
+    }
+    const auto stamp = static_cast<std::int64_t>(msg->header.stamp.toNSec());
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!tracker_) training_->put<0>(stamp, frame);
+    pairer_->addFrame(stamp, frame);
+    track();
+  });
+  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, [this](const StepResultConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pairer_->addStep(toStepInfo(*msg));
+    track();
+  });
+  body_sub_ = nh.subscribe<BodyObservation>("body", 50, [this](const BodyObservationConstPtr& msg) {
+    if (!msg->found) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!tracker_) training_->put<1>(static_cast<std::int64_t>(msg->header.stamp.toNSec()), msg);
+  });
+  status_sub_ = nh.subscribe<ExperimentStatus>("experiment/status", 10, [this](const ExperimentStatusConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (m->phase == learn_phase_ && m->phase_done && !tracker_) buildModel();
+  });
+  NODELET_INFO("body tracker ready: %s", tracker_ ? "model loaded, tracking" :
+               ("learning the body model from the bodies of phase " + learn_phase_).c_str());
+}
+
+void BodyTrackerNodelet::buildModel() {
+  vision::BodyModelReport report;
+  try {
+    vision::BodyModel model = learner_->build(&report);
+    NODELET_INFO("[body_tracker] body model: %d features of one part, seen in %d of %d body observations; reference "
+                 "(%.1f, %.1f) px in frame %d",
+                 report.entries, report.aligned, report.frames, model.reference().x, model.reference().y, report.seed);
+    if (!model_path_.empty()) {
+      try {
+        model.save(model_path_);
+      } catch (const std::exception& e) {
+        NODELET_ERROR("cannot save the body model: %s", e.what());
+      }
+    }
+    tracker_.emplace(std::move(model));
+    learner_->clear();
+  } catch (const std::exception& e) {
+    NODELET_ERROR("[body_tracker] %s; body/tracked stays silent", e.what());
+  }
+}
+
+void BodyTrackerNodelet::track() {
+  for (const auto& d : pairer_->takeDropped()) NODELET_DEBUG("step %u not paired: %s", d.step.id, d.reason.c_str());
+  for (const auto& pair : pairer_->takePairs()) {
+    if (!tracker_) continue;  // nothing to track with yet
+    const auto start = std::chrono::steady_clock::now();
+    const vision::TrackedBody body =
+        tracker_->track(pair.before_stamp_ns, pair.before->features, static_cast<std::int64_t>(pair.after->header.stamp.toNSec()),
+                        pair.after->features);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    BodyObservationPtr msg = boost::make_shared<BodyObservation>();
+    msg->header = pair.after->header;
+    msg->id = pair.step.id;
+    toMessage(body, ms, *msg);
+    tracked_pub_.publish(BodyObservationConstPtr(msg));
+    if (!body.found) NODELET_DEBUG("command %u: no tracked body: %s", pair.step.id, body.reason.c_str());
+  }
+}
+
+}  // namespace visual_collision_learning
+
+PLUGINLIB_EXPORT_CLASS(visual_collision_learning::BodyTrackerNodelet, nodelet::Nodelet)
