@@ -1,8 +1,8 @@
 # The experiment: phases run in order by the ExperimentDriver (launch/experiment.launch phases:= picks).
+# The body the learners follow is one launch argument, body:= (tracked by default), for all who need it.
 # Units: radians, seconds, pixels.
 experiment_driver:
   seed: 1                     # every random draw of the run follows from it; written to metrics.json
-  body_source: tracked        # the body the learners follow, which the Jacobian sweep waits for (cluster: `body`)
   step_timeout: 10.0
   body_acquisition:           # paper Sec. 4.2: P random postures, one small random command at each
     poses: 116
@@ -41,7 +41,6 @@ jacobian_estimator:
   min_samples: 3
   max_condition: 1000.0
   max_joint_step: 0.2         # larger commands reposition the arm and are no samples [rad]
-  body_source: tracked        # learn from body/tracked, one part of the arm (cluster: the paper's `body`)
   online:                     # beyond the paper: Broyden updates from every command off the grid
     enabled: true
     alpha: 0.5
@@ -98,7 +97,6 @@ body_tracker:                 # beyond the paper (its Sec. 4.5 failure 1): one p
 
 collision_learner:            # paper Sec. 3.3: switched state-transition models, collision-relevant features
   learning: false             # the driver switches it on for learning and off for the test sets
-  body_source: tracked        # follow body/tracked (cluster: the paper's motion cluster, `body`)
   max_joint_step: 0.2         # larger commands reposition the arm: no transition is assessed [rad]
   stamp_tolerance: 0.0        # [s] between a step and its image (a camera's latency on a real arm)
   recognizers: [consistent, paper]   # the first is the default; both run on every image

@@ -9,6 +9,7 @@
   <arg name="rviz" default="false"/>
   <arg name="phases" default="all" doc="comma-separated phase names, or all"/>
   <arg name="seed" default="1"/>
+  <arg name="body" default="tracked" doc="the body the learners follow: tracked (body/tracked, one part of the arm) or cluster (the paper's motion cluster, body)"/>
   <arg name="compare" default="" doc="comma-separated results dirs of other runs (e.g. another noise level) shown beside this one in report.md"/>
   <arg name="noise" default="" doc="camera noise stddev [grey levels] over the scene's simulation/pixel_noise_stddev; empty: the scene's"/>
   <arg name="manager" default="vcl_manager"/>
@@ -35,23 +36,27 @@
   </node>
   <node pkg="nodelet" type="nodelet" name="jacobian_estimator"
         args="load visual_collision_learning/JacobianEstimator $(arg manager) --no-bond" output="screen">
+    <param name="body_source" value="$(arg body)"/>
     <param name="model_path" value="$(arg results_dir)/models/jacobian.yml"/>
     <!-- Only scene/arm/q_min and q_max are read: the grid spans the arm's joint limits. -->
     <rosparam command="load" file="$(arg scene)" ns="scene"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="collision_learner"
         args="load visual_collision_learning/CollisionLearner $(arg manager) --no-bond" output="screen">
+    <param name="body_source" value="$(arg body)"/>
     <param name="noise_store_path" value="$(arg results_dir)/models/noise_features.yml"/>
     <param name="memory_path" value="$(arg results_dir)/models/collision_features.yml"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="evaluator"
         args="load visual_collision_learning/Evaluator $(arg manager) --no-bond" output="screen">
+    <param name="body_source" value="$(arg body)"/>
     <param name="results_dir" value="$(arg results_dir)"/>
     <rosparam command="load" file="$(arg scene)" ns="scene"/>
     <param if="$(eval noise != '')" name="scene/simulation/pixel_noise_stddev" value="$(arg noise)"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="experiment_driver"
         args="load visual_collision_learning/ExperimentDriver $(arg manager) --no-bond" output="screen">
+    <param name="body_source" value="$(arg body)"/>
     <param name="phases" value="$(arg phases)"/>
     <param name="seed" value="$(arg seed)"/>
     <rosparam command="load" file="$(arg scene)" ns="scene"/>

@@ -17,6 +17,9 @@ void EvaluationConfig::setScene(const sim::SceneConfig& scene) {
 }
 
 void EvaluationConfig::validate() const {
+  if (learner_body != "tracked" && learner_body != "cluster") {
+    throw ConfigError("body_source", "must be tracked or cluster, got '" + learner_body + "'");
+  }
   if (!(near_link_px > 0 && near_link_px < 200)) throw ConfigError("near_link_px", mustBe("in (0, 200) px", near_link_px));
   if (!(match_tolerance_px > 0 && match_tolerance_px < 50)) {
     throw ConfigError("match_tolerance_px", mustBe("in (0, 50) px", match_tolerance_px));

@@ -32,7 +32,7 @@ void RunEvaluator::addStep(const StepInput& step) { commands_.put<1>(step.id, st
 
 void RunEvaluator::addBody(const BodyInput& body) {
   if (body.matcher == metrics_.primaryMatcher()) {
-    commands_.put<0>(body.id, body);
+    if (!metrics_.config().learnersFollowTracked()) commands_.put<0>(body.id, body);
     followPoint(metrics_.cluster(), body);
   }
   frames_.whenPresent<kLabels>(body.stamp_ns, [this, body](std::int64_t, const FrameJoin::Record& frame) {
@@ -49,7 +49,10 @@ void RunEvaluator::addPrimaryBody(const BodyInput& body) {
   addBody(body);
 }
 
-void RunEvaluator::addTrackedBody(const BodyInput& body) { followPoint(metrics_.tracking(), body); }
+void RunEvaluator::addTrackedBody(const BodyInput& body) {
+  if (metrics_.config().learnersFollowTracked()) commands_.put<0>(body.id, body);
+  followPoint(metrics_.tracking(), body);
+}
 
 void RunEvaluator::followPoint(BodyTrackingAccumulator& points, const BodyInput& body) {
   points.addObservation(body.found);

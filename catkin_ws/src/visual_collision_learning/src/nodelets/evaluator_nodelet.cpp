@@ -81,6 +81,7 @@ void EvaluatorNodelet::onInit() {
     p.get("match_tolerance_px", config.match_tolerance_px);  // the evaluator's own: no matcher's radius
     p.get("match_tolerances_px", config.match_tolerances_px);
     p.get("primary_matcher", config.primary_matcher);
+    p.get("body_source", config.learner_body);  // the learners' body: the Jacobian block follows it
     p.get("contact_distance", config.contact_distance_m);
     ParamReader scene = p.child("scene");  // ground truth: the evaluator may know the arm (and the noise:= run)
     config.setScene(readScene(scene));

@@ -15,6 +15,7 @@ namespace {
 /// A camera at the world origin looking along +z (optical = world), f = 100 px, c = (50, 40), 100 x 80 px.
 ev::EvaluationConfig config() {
   ev::EvaluationConfig c;
+  c.learner_body = "cluster";
   c.camera.fx = c.camera.fy = 100;
   c.camera.cx = 50;
   c.camera.cy = 40;
@@ -122,6 +123,33 @@ TEST(RunEvaluator, ThePrimaryBodyJoinsItsStepForTheJacobianBlock) {
   EXPECT_NE(dump.find("\"held_out\": {\n      \"planned\": 1,\n      \"used\": 1,\n      \"median_rel_error\": 0.5,"),
             std::string::npos)
       << dump;
+}
+
+TEST(RunEvaluator, TheTrackedBodyJoinsItsStepWhenTheLearnersFollowIt) {
+  ev::EvaluationConfig c = config();
+  c.learner_body = "tracked";
+  ev::RunEvaluator evaluator(c);
+  Eigen::Matrix2d J;
+  J << 0, 0, 0, 50;
+  evaluator.addStep({3, Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(0.5, 0.6)});
+  evaluator.addBody(body(300, 3, "ratio", 45, 35));  // the cluster: judged, but not the Jacobian's observation
+  ev::BodyInput tracked = body(300, 3, "tracked", 45, 35);
+  tracked.displacement_px = Eigen::Vector2d(0.0, 6.0);  // J dq = (0, 5) against (0, 6): 1/6
+  evaluator.addTrackedBody(tracked);
+  evaluator.metrics().addProbe(ev::kJacobianLearningPhase, 1);
+  evaluator.metrics().addProbe(ev::kJacobianPredictionPhase, 3);
+  const auto grid = ev::test::uniformGrid(J);
+  const std::string dump = evaluator.metrics().toJson(&grid, 1.0).dump();
+  EXPECT_NE(dump.find("\"held_out\": {\n      \"planned\": 1,\n      \"used\": 1,\n      \"median_rel_error\": 0.166667,"),
+            std::string::npos)
+      << dump;
+  c.learner_body = "both";
+  try {
+    ev::RunEvaluator bad(c);
+    FAIL() << "no exception";
+  } catch (const vcl::ConfigError& e) {
+    EXPECT_EQ(e.parameter(), "body_source");
+  }
 }
 
 TEST(RunEvaluator, AnObservationOlderThanTheWindowIsCountedUnjudged) {

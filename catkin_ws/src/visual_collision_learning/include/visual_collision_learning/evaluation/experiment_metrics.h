@@ -37,6 +37,10 @@ struct EvaluationConfig {
   /// Table 2 again at each of these [px] (`sift_matching.at_px`), each in (0, 50), no two equal; may be empty.
   std::vector<double> match_tolerances_px{1.0, 2.0, 3.0};
   std::string primary_matcher;      ///< the matcher scored as the run's; empty: the first primary body's
+  /// The body the learners follow (their body_source): "tracked" (body/tracked) or "cluster" (the primary
+  /// matcher's body). The jacobian block's per-command observations — held-out, sequential, the cells' truth —
+  /// are that body's, so that each is judged against the point the estimator learnt from.
+  std::string learner_body = "tracked";
   sim::ArmConfig arm;               ///< the scene's arm
   sim::PinholeCamera camera;        ///< the scene's left camera
   double contact_distance_m = 0.01; ///< an image shows a collision when the arm is this close to an obstacle [m], in [0, 0.2]
@@ -45,7 +49,8 @@ struct EvaluationConfig {
   double camera_noise_stddev = 0.0;
   /// The ground truth of `scene` (after its overrides, e.g. noise:=): its arm, its left camera, its pixel noise.
   void setScene(const sim::SceneConfig& scene);
-  /// @throws ConfigError naming the field ("near_link_px", "match_tolerance_px", "match_tolerances_px[i]",
+  bool learnersFollowTracked() const { return learner_body == "tracked"; }
+  /// @throws ConfigError naming the field ("body_source" for learner_body, "near_link_px", "match_tolerance_px", "match_tolerances_px[i]",
   /// "contact_distance", "scene.simulation.pixel_noise_stddev") and its range.
   void validate() const;
 };

@@ -44,12 +44,13 @@ class RunEvaluator {
   void addDepth(std::int64_t stamp_ns, const SharedImage& depth);    ///< CV_32FC1 [m], the left camera
   void addTruth(std::int64_t stamp_ns, const FrameTruth& truth);
   void addKeypoints(std::int64_t stamp_ns, const std::vector<cv::Point2f>& keypoints);  ///< the frame's, [px]
-  /// A body of the primary matcher (ExperimentMetrics::primaryMatcher()) is also joined with its step.
+  /// A body of the primary matcher (ExperimentMetrics::primaryMatcher()) is also joined with its step when the
+  /// learners follow the cluster (EvaluationConfig::learner_body).
   void addBody(const BodyInput& body);
   /// A body of the detector's configured matcher (the `body` topic): names the primary matcher if none is
   /// configured yet (ExperimentMetrics::notePrimaryMatcher), adds its processing time to the timing, then addBody().
   void addPrimaryBody(const BodyInput& body);
-  /// A body/tracked observation (its matcher is not looked at).
+  /// A body/tracked observation (its matcher is not looked at); joined with its step when the learners follow it.
   void addTrackedBody(const BodyInput& body);
   void addMatches(const MatchesInput& matches);
   void addStep(const StepInput& step);
