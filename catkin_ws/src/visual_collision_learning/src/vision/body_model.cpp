@@ -23,11 +23,8 @@ constexpr char kHeaderComment[] =
     "# (the image coordinates of the training frame it was built around), and its reference point.";
 constexpr char kEntryPrefix[] = "  - {";
 
-double wrapAngle(double a) {
-  while (a > M_PI) a -= 2 * M_PI;
-  while (a < -M_PI) a += 2 * M_PI;
-  return a;
-}
+/// In [-pi, pi]; NaN for a non-finite angle (a loop would never end for inf or a huge value).
+double wrapAngle(double a) { return std::remainder(a, 2 * M_PI); }
 
 cv::Point2d rotate(const cv::Point2d& p, double theta) {
   const double c = std::cos(theta), s = std::sin(theta);
@@ -121,7 +118,7 @@ PartFit fitPart(const std::vector<BodyModelEntry>& model, const cv::Mat& model_d
   for (const auto& candidates : knn) {
     if (candidates.empty()) continue;
     const cv::DMatch& best = candidates[0];
-    if (best.distance > params.max_descriptor_distance) continue;
+    if (!(best.distance <= params.max_descriptor_distance)) continue;
     if (candidates.size() > 1 && !(best.distance < params.ratio * candidates[1].distance)) continue;
     auto it = by_frame.find(best.trainIdx);
     if (it == by_frame.end() || best.distance < it->second.distance) by_frame[best.trainIdx] = best;
@@ -169,17 +166,20 @@ PartFit fitPart(const std::vector<BodyModelEntry>& model, const cv::Mat& model_d
   }
   // Refine on positions only (orientations are the noisy part), then take every vote the fit explains.
   Similarity2d t;
-  for (int iteration = 0; iteration < 3; ++iteration) {
+  auto fitOn = [&](const std::vector<const Vote*>& set) {
     std::vector<cv::Point2d> from, to;
-    for (const Vote* v : agreeing) {
+    for (const Vote* v : set) {
       from.push_back(model[static_cast<std::size_t>(v->model)].position);
       const Keypoint& k = frame.keypoints[static_cast<std::size_t>(v->frame)];
       to.emplace_back(k.x, k.y);
     }
-    if (!fitSimilarity(from, to, t)) {
-      fit.reason = "the agreeing votes are degenerate (their features coincide)";
-      return fit;
-    }
+    if (fitSimilarity(from, to, t)) return true;
+    fit.reason = "the agreeing votes are degenerate (their features coincide)";
+    return false;
+  };
+  bool settled = false;
+  for (int iteration = 0; iteration < 3 && !settled; ++iteration) {
+    if (!fitOn(agreeing)) return fit;
     if (t.scale > params.max_scale_change || t.scale < 1.0 / params.max_scale_change) {
       fit.reason = "the fit scales the part by " + std::to_string(t.scale) + " (limit " +
                    std::to_string(params.max_scale_change) + ")";
@@ -196,10 +196,11 @@ PartFit fitPart(const std::vector<BodyModelEntry>& model, const cv::Mat& model_d
                    std::to_string(params.min_votes) + ")";
       return fit;
     }
-    const bool settled = next == agreeing;
+    settled = next == agreeing;
     agreeing = std::move(next);
-    if (settled) break;
   }
+  // The transform must belong to the final agreeing set also when the refinement had not settled.
+  if (!settled && !fitOn(agreeing)) return fit;
   fit.found = true;
   fit.transform = t;
   for (const Vote* v : agreeing) fit.inliers.emplace_back(v->model, v->frame);
