@@ -107,18 +107,18 @@ void EvaluatorNodelet::onInit() {
   start_ = ros::WallTime::now();
   written_pub_ = getNodeHandle().advertise<std_msgs::String>("evaluation/written", 1, true);
   verdict_pub_ = getNodeHandle().advertise<BodyVerdict>("evaluation/body", 50);
-  subscribe<sensor_msgs::Image>("ground_truth/labels", 10, [this](const auto& m, const auto& ptr) {
+  subscribe<sensor_msgs::Image>("ground_truth/labels", 100, [this](const auto& m, const auto& ptr) {
     evaluator_->addLabels(stampOf(m.header.stamp), sharedImage(ptr, sensor_msgs::image_encodings::MONO8));
   });
-  subscribe<sensor_msgs::Image>("stereo/depth/image_raw", 10, [this](const auto& m, const auto& ptr) {
+  subscribe<sensor_msgs::Image>("stereo/depth/image_raw", 100, [this](const auto& m, const auto& ptr) {
     evaluator_->addDepth(stampOf(m.header.stamp), sharedImage(ptr, sensor_msgs::image_encodings::TYPE_32FC1));
   });
-  subscribe<GroundTruthState>("ground_truth/state", 20, [this](const GroundTruthState& m, const auto&) {
+  subscribe<GroundTruthState>("ground_truth/state", 100, [this](const GroundTruthState& m, const auto&) {
     evaluator_->addTruth(stampOf(m.header.stamp), {m.id, poseFromMsg(m.link1_pose), poseFromMsg(m.link2_pose),
                                                    poseFromMsg(m.tool_pose), poseFromMsg(m.left_camera_pose),
                                                    m.obstacle_distances});
   });
-  subscribe<FeatureFrame>("features", 20, [this](const FeatureFrame& m, const auto&) {
+  subscribe<FeatureFrame>("features", 100, [this](const FeatureFrame& m, const auto&) {
     evaluator_->metrics().timing().addFrame(m.processing_ms, m.sift_ms);
     std::vector<cv::Point2f> keypoints;
     for (const Keypoint& k : m.keypoints) keypoints.emplace_back(k.x, k.y);
