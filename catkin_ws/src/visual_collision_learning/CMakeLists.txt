@@ -150,6 +150,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/simulator_bad_params.test)
   add_rostest(test/rostest/stereo_image_proc.test)
   add_rostest(test/rostest/body_detection.test)
+  add_rostest(test/rostest/body_tracking.test)
   add_rostest(test/rostest/jacobian_sweep.test)
   add_rostest(test/rostest/collision_learning.test)
 

@@ -14,6 +14,7 @@
 #include <ros/ros.h>
 
 #include <chrono>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -139,6 +140,8 @@ void BodyTrackerNodelet::buildModel() {
                  report.entries, report.aligned, report.frames, model.reference().x, model.reference().y, report.seed);
     if (!model_path_.empty()) {
       try {
+        const std::filesystem::path parent = std::filesystem::path(model_path_).parent_path();
+        if (!parent.empty()) std::filesystem::create_directories(parent);  // a fresh results_dir/models
         model.save(model_path_);
       } catch (const std::exception& e) {
         NODELET_ERROR("cannot save the body model: %s", e.what());
