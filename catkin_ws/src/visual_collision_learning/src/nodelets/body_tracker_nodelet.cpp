@@ -44,6 +44,7 @@ class BodyTrackerNodelet : public nodelet::Nodelet {
 
   std::mutex mutex_;
   std::string model_path_, learn_phase_;
+  std::string model_error_;  // why the model could not be built; every command is then answered with it
   std::unique_ptr<vision::BodyModelLearner> learner_;
   std::optional<vision::BodyTracker> tracker_;  // empty until a model is learnt or loaded
   std::unique_ptr<vision::CommandFramePairer<Frame>> pairer_;
@@ -150,18 +151,20 @@ void BodyTrackerNodelet::buildModel() {
     tracker_.emplace(std::move(model));
     learner_->clear();
   } catch (const std::exception& e) {
-    NODELET_ERROR("[body_tracker] %s; body/tracked stays silent", e.what());
+    model_error_ = e.what();
+    NODELET_ERROR("[body_tracker] %s; body/tracked reports every command as not found", e.what());
   }
 }
 
 void BodyTrackerNodelet::track() {
   for (const auto& d : pairer_->takeDropped()) NODELET_DEBUG("step %u not paired: %s", d.step.id, d.reason.c_str());
   for (const auto& pair : pairer_->takePairs()) {
-    if (!tracker_) continue;  // nothing to track with yet
+    if (!tracker_ && model_error_.empty()) continue;  // nothing to track with yet
     const auto start = std::chrono::steady_clock::now();
-    const vision::TrackedBody body =
-        tracker_->track(pair.before_stamp_ns, pair.before->features, static_cast<std::int64_t>(pair.after->header.stamp.toNSec()),
-                        pair.after->features);
+    vision::TrackedBody body;
+    body.reason = "no body model: " + model_error_;
+    const auto after_stamp = static_cast<std::int64_t>(pair.after->header.stamp.toNSec());
+    if (tracker_) body = tracker_->track(pair.before_stamp_ns, pair.before->features, after_stamp, pair.after->features);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     BodyObservationPtr msg = boost::make_shared<BodyObservation>();
     msg->header = pair.after->header;

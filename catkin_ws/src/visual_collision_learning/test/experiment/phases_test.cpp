@@ -184,6 +184,26 @@ TEST(JacobianLearningPhase, AGridBeyondTheArmsLimitsOrNoGridStopsThePhaseBeforeA
   EXPECT_TRUE(none.arm.sent.empty());
 }
 
+TEST(JacobianLearningPhase, ALostBodyIsWarnedAboutButASilentTrackerStopsThePhase) {
+  Rig rig;
+  rig.perception.grid.n1 = 2;
+  rig.perception.grid.n2 = 2;
+  rig.perception.missing = {2, 6};  // two probes apart: warned, the sweep goes on
+  ex::JacobianLearningPhase(jacobianConfig(0, 0)).run(rig.context);
+  EXPECT_EQ(rig.progress.warnings.size(), 2u);
+  EXPECT_EQ(rig.arm.sent.size(), 4u * 8);
+  Rig silent;
+  silent.perception.grid = rig.perception.grid;
+  for (std::uint32_t id = 2; id <= 40; id += 2) silent.perception.missing.push_back(id);  // every probe
+  try {
+    ex::JacobianLearningPhase(jacobianConfig(0, 0)).run(silent.context);
+    FAIL() << "no exception";
+  } catch (const ex::PortError& e) {
+    EXPECT_NE(std::string(e.what()).find("body tracker"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(silent.arm.sent.size(), 2u * ex::JacobianLearningPhase::kMaxMissingBodies);
+}
+
 TEST(JacobianLearningPhase, TheFactoryNamesABadValue) {
   ex::MapConfigSource c("/d/jacobian_learning", {{"dq", {0.1, 0.6}}, {"held_out", {1}}, {"sequence", {1}},
                                                  {"held_out_step", {0.03, 0.05}}, {"body_timeout", {1}},

@@ -73,10 +73,20 @@ void JacobianLearningPhase::run(PhaseContext& context) {
   const auto total = nodes + static_cast<std::uint32_t>(config_.held_out + config_.sequence);
   Progress progress{"jacobian_learning", "jacobian_learning", 0, total, 0, false};
   context.progress.report(progress);
+  // Consecutive probes without the learners' body: a tracker without a model (body acquisition neither ran nor was
+  // loaded) would otherwise cost a timeout at each of hundreds of probes.
+  int missing_in_a_row = 0;
   auto probe = [&](const std::string& set, const Eigen::Vector2d& dq) {
     const ArmStep step = context.arm.move(dq, ArmPort::Mode::kRelative);
     if (!context.perception.trackedBody(step.id, config_.body_timeout)) {
       context.progress.warn(set + ": no body observation for command " + std::to_string(step.id));
+      if (++missing_in_a_row >= kMaxMissingBodies) {
+        throw PortError("no observation of the learners' body (body/tracked) for " + std::to_string(missing_in_a_row) +
+                        " commands in a row: is the body tracker running with a model (run body_acquisition first, or "
+                        "give body_tracker/load_model)?");
+      }
+    } else {
+      missing_in_a_row = 0;
     }
     progress.probe_set = set;
     progress.probe_id = step.id;

@@ -14,6 +14,9 @@ namespace experiment {
 /// planner will use the Jacobian (x(t) + J dq against the next observed body).
 class JacobianLearningPhase : public Phase {
  public:
+  /// This many probes in a row without the learners' body end the phase with a PortError saying why.
+  static constexpr int kMaxMissingBodies = 5;
+
   struct Config {
     Eigen::Vector2d dq = Eigen::Vector2d::Zero();    ///< test sizes on q1, q2 [rad], each in (0, 0.5)
     int held_out = 0;                                ///< held-out commands, in [0, 10000]
