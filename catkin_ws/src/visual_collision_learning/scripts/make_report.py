@@ -19,6 +19,8 @@ import threading
 
 import matplotlib
 matplotlib.use('Agg')
+import matplotlib.lines  # noqa: E402
+import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -242,6 +244,123 @@ def body_tracking_table(m, compares=()):
     return rows
 
 
+# Where on the arm the points lie: one colour a series, the baseline drawn first (under the tracked point).
+TRACKING_SERIES = [('body_cluster', 'motion cluster (baseline)', 'tab:orange'),
+                   ('body_tracking', 'tracked point', 'tab:blue')]
+TRACKING_FIGURE = 'body_tracking.png'
+
+
+def arm_dimensions_mm(m):
+    """{link: (length, width)} [mm] from metrics.json's arm block; None when it is missing or not two of each."""
+    lengths, widths = get(m, 'arm', 'link_length_m'), get(m, 'arm', 'link_width_m')
+    if not (isinstance(lengths, list) and isinstance(widths, list) and len(lengths) == len(widths) == 2):
+        return None
+    if not all(isinstance(v, (int, float)) and v > 0 for v in lengths + widths):
+        return None
+    return {k + 1: (1000.0 * lengths[k], 1000.0 * widths[k]) for k in range(2)}
+
+
+def tracking_points(m):
+    """[(block, label, colour, {link: Nx2 array [mm]})] of the series whose block has points_mm (even empty)."""
+    series = []
+    for key, label, colour in TRACKING_SERIES:
+        rows = get(m, key, 'points_mm')
+        if not isinstance(rows, list):
+            continue
+        by_link = {}
+        for row in rows:
+            if isinstance(row, list) and len(row) == 3 and row[0] in (1, 2) and None not in row:
+                by_link.setdefault(int(row[0]), []).append(row[1:])
+        series.append((m[key], label, colour, {k: np.array(v, dtype=float) for k, v in by_link.items()}))
+    return series
+
+
+def body_tracking_figure(m, path):
+    """figures/body_tracking.png: each series' points on the links, top view in each link's frame [mm], one panel a
+    link that has points, with the links' outlines (metrics.json's arm) and each series' mean on its modal link.
+    Returns None when drawn, else why not (for the report)."""
+    arm = arm_dimensions_mm(m)
+    series = tracking_points(m)
+    if arm is None or not series:
+        return 'not measured (no `%s` in metrics.json)' % ('arm' if series else 'points_mm')
+    links = sorted({k for *_, by_link in series for k in by_link})
+    if not links:
+        return 'nothing to draw: no found observation lies on the arm'
+    # One scale for every panel: the links side by side in size, each its rendered box (half a width past each end).
+    margin = 12.0
+    half_w = max(arm[k][1] for k in links) / 2
+    x_lim = (-half_w - margin, max(arm[k][0] + arm[k][1] / 2 for k in links) + margin)
+    y_top = half_w + margin
+    for *_, by_link in series:  # a point off its box (it should not be) still shows
+        for pts in by_link.values():
+            x_lim = (min(x_lim[0], pts[:, 0].min() - 5), max(x_lim[1], pts[:, 0].max() + 5))
+            y_top = max(y_top, np.abs(pts[:, 1]).max() + 5)
+    panel_h = 7.0 * 2 * y_top / (x_lim[1] - x_lim[0])  # equal aspect over about 7 in of axes width
+    fig, axes = plt.subplots(len(links), 1, figsize=(8, 1.3 + len(links) * (panel_h + 0.55)), squeeze=False)
+    ends = {1: ('joint 1', 'joint 2'), 2: ('joint 2', 'tip')}
+    for ax, link in zip(axes[:, 0], links):
+        length, width = arm[link]
+        ax.add_patch(matplotlib.patches.Rectangle((-width / 2, -width / 2), length + width, width, facecolor='#eeeeee',
+                                                  edgecolor='black', linewidth=1.0, zorder=0))
+        ax.plot([0, length], [0, 0], color='grey', linewidth=0.6, linestyle='--', zorder=1)
+        ax.plot([0, length], [0, 0], linestyle='none', marker='o', markersize=5, markerfacecolor='white',
+                markeredgecolor='grey', zorder=1)
+        for x, name in zip((0, length), ends[link]):
+            ax.annotate(name, (x, -width / 2), xytext=(0, -3), textcoords='offset points', ha='center', va='top',
+                        fontsize=8, color='dimgrey')
+        for block, label, colour, by_link in series:
+            pts = by_link.get(link)
+            if pts is not None:
+                ax.scatter(pts[:, 0], pts[:, 1], s=9, color=colour, alpha=0.45, linewidths=0, zorder=2)
+            mean = block.get('mean_point_in_link_m')
+            if block.get('modal_link') == link and isinstance(mean, list) and None not in mean[:2]:
+                ax.plot(1000 * mean[0], 1000 * mean[1], marker='X', markersize=11, color=colour,
+                        markeredgecolor='black', markeredgewidth=0.8, linestyle='none', zorder=3)
+        ax.set_xlim(*x_lim)
+        ax.set_ylim(-y_top, y_top)
+        ax.set_aspect('equal')
+        ax.set_title('link %d: %.0f mm joint to %s, %.0f mm wide' % (link, length, ends[link][1], width),
+                     loc='left', fontsize=9)
+        ax.set_ylabel('y across [mm]', fontsize=8)
+        ax.tick_params(labelsize=8)
+    axes[-1, 0].set_xlabel('x along the link [mm]', fontsize=9)
+    handles, means = [], []  # two legend columns: the points, then the means
+    for block, label, colour, by_link in series:
+        n = sum(len(p) for p in by_link.values())
+        spread = block.get('spread_mm')
+        modal = block.get('modal_link')
+        handles.append(matplotlib.lines.Line2D(
+            [], [], linestyle='none', marker='o', markersize=5, color=colour, alpha=0.7,
+            label='%s: %d of %d found, spread %s%s' % (label, n, block.get('found', 0),
+                                                        '—' if spread is None else '%.1f mm' % spread,
+                                                        ' (RMS, link %d)' % modal if modal else '')))
+        if modal:
+            means.append(matplotlib.lines.Line2D([], [], linestyle='none', marker='X', markersize=9, color=colour,
+                                                 markeredgecolor='black', markeredgewidth=0.8,
+                                                 label='%s: mean (link %d)' % (label.split(' (')[0], modal)))
+    handles += means
+    fig.suptitle('Where on the arm each found observation lies (top view, in its link\'s frame)', fontsize=10)
+    fig.legend(handles=handles, loc='lower center', ncol=2 if means else 1, fontsize=8, frameon=False)
+    rows = max(len(handles) - len(means), len(means))
+    fig.tight_layout(rect=(0, (0.1 + 0.18 * rows) / fig.get_figheight(), 1, 1))
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return None
+
+
+def body_tracking_figure_lines(m, figures):
+    """The figure under the body tracking table and its caption, or why there is none; [] without either block."""
+    if not (m.get('body_tracking') or m.get('body_cluster')):
+        return []
+    why_not = body_tracking_figure(m, os.path.join(figures, TRACKING_FIGURE))
+    if why_not:
+        return ['**Where on the arm the points lie** (figures/%s): %s.' % (TRACKING_FIGURE, why_not)]
+    return ['![where on the arm the tracked point and the motion cluster lie](figures/%s)' % TRACKING_FIGURE, '',
+            '*Each found observation\'s material point in its link\'s frame, seen from above: tracked point blue, '
+            'motion cluster orange, × its mean on its modal link, grey the link (joint to joint and half a width '
+            'beyond); at most 1000 points a series, evenly subsampled.*']
+
+
 def collision_tables(m):
     """Table 1 of the paper in its layout, at the learning place (A) and at the moved place (B), per recogniser."""
     rows = []
@@ -461,7 +580,9 @@ def write_report(results_dir, m, compares, notes, body_figures, collision_figure
                                     'not measured (this metrics.json predates camera_noise_stddev)'), '']
     if notes:
         lines += notes + ['']
-    for table in (body_table(m), matching_table(m, compares), body_tracking_table(m, compares),
+    tracking = body_tracking_table(m, compares)
+    figure = body_tracking_figure_lines(m, figures)
+    for table in (body_table(m), matching_table(m, compares), tracking + [''] + figure if figure else tracking,
                   jacobian_table(m, compares), collision_tables(m), timing_table(m)):
         if table:
             lines += table + ['']

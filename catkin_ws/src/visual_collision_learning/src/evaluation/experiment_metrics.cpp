@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 namespace visual_collision_learning {
 namespace evaluation {
@@ -98,6 +99,14 @@ Json ExperimentMetrics::toJson(const jacobian::JacobianGrid* grid, double wall_s
   Json root = Json::object();
   run_.writeTo(root);
   root["camera_noise_stddev"] = config_.camera_noise_stddev;
+  Json arm = Json::object(), lengths = Json::array(), widths = Json::array();
+  for (int k = 0; k < 2; ++k) {
+    lengths.push_back(config_.arm.link_length[k]);
+    widths.push_back(config_.arm.link_width[k]);
+  }
+  arm["link_length_m"] = std::move(lengths);
+  arm["link_width_m"] = std::move(widths);
+  root["arm"] = std::move(arm);
   if (bodies_.hasData()) root["body_extraction"] = bodies_.block(primary_matcher_);
   if (matches_.hasData()) root["sift_matching"] = matches_.block(primary_matcher_);
   if (tracking_.hasData()) root["body_tracking"] = tracking_.block();

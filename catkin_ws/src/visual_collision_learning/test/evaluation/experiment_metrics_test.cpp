@@ -89,8 +89,12 @@ TEST(ExperimentMetrics, TheToleranceIsTheEvaluatorsOwnAndTheNoiseTheScenes) {
   EXPECT_EQ(c.camera_noise_stddev, 4.5);
   EXPECT_EQ(c.arm.link_length[0], 0.4);
   EXPECT_EQ(c.camera.fx, 600.0);
-  EXPECT_NE(ev::ExperimentMetrics(c).toJson(nullptr, 0.0).dump().find("\"camera_noise_stddev\": 4.5,\n"),
-            std::string::npos);
+  const std::string dump = ev::ExperimentMetrics(c).toJson(nullptr, 0.0).dump();
+  EXPECT_NE(dump.find("\"camera_noise_stddev\": 4.5,\n"), std::string::npos) << dump;
+  // The arm block is the scene's arm, not the default one: what make_report.py draws the links with.
+  EXPECT_NE(dump.find("\"arm\": {\n    \"link_length_m\": [0.4, 0.3],\n    \"link_width_m\": [0.06, 0.05]\n  },\n"),
+            std::string::npos)
+      << dump;
 }
 
 TEST(ExperimentMetrics, BodyTrackingAndClusterBlocksAndTheTrackedPointOfTheJacobian) {
@@ -130,7 +134,9 @@ TEST(ExperimentMetrics, RoutesProbesByPhaseAndWritesOnlyTheBlocksItHas) {
 
   const std::string dump = m.toJson(nullptr, 1.0).dump();
   EXPECT_EQ(dump.find("{\n  \"seed\": 7,\n  \"aborted\": false,\n  \"phases\": [\"body_acquisition\", \"jacobian_learning\"],\n"
-                      "  \"camera_noise_stddev\": 0,\n  \"body_extraction\": {\n    \"poses\": 2,\n"),
+                      "  \"camera_noise_stddev\": 0,\n"
+                      "  \"arm\": {\n    \"link_length_m\": [0.3, 0.25],\n    \"link_width_m\": [0.06, 0.05]\n  },\n"
+                      "  \"body_extraction\": {\n    \"poses\": 2,\n"),
             0u)
       << dump;
   EXPECT_EQ(dump.find("\"sift_matching\""), std::string::npos);  // no match counts

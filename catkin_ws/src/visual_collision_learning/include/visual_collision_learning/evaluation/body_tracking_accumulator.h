@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cstddef>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -33,8 +34,16 @@ struct BodyTrackingSummary {
 /// modal_link_rate is over every FOUND observation: one off the arm, without depth, or whose frame never came
 /// (no addPoint()) counts against it, as a probe without a verdict counts as not found in body_extraction.
 /// \f[ spread = \sqrt{\tfrac{1}{n} \textstyle\sum_k \|X_k - \bar X\|^2} \f] over the n points on the modal link.
+///
+/// `points_mm` lists the points themselves, for a picture (make_report.py's figures/body_tracking.png): every point on
+/// either link, in the order addPoint() received them, while there are at most kMaxListedPoints; beyond that an
+/// evenly spaced subsample of exactly kMaxListedPoints of them, point k of the list being point
+/// \f$\lfloor k N / 1000 \rfloor\f$ of the N (deterministic: the same run writes the same list).
 class BodyTrackingAccumulator {
  public:
+  /// The most points `points_mm` lists.
+  static constexpr std::size_t kMaxListedPoints = 1000;
+
   /// One observation as it arrives, found or not.
   void addObservation(bool found) {
     ++observations_;
@@ -52,14 +61,22 @@ class BodyTrackingAccumulator {
   /// observation lies on the arm.
   std::optional<MaterialPoint> meanPoint() const;
 
-  /// {observations, found, modal_link, modal_link_rate, spread_mm, mean_point_in_link_m: [x, y, z]}; the last four
-  /// null when no found observation lies on the arm (modal_link_rate then 0, or null without found ones).
+  /// The points `points_mm` lists (see the class): all of them, or the subsample of kMaxListedPoints, in the order
+  /// they came, each in its link's frame [m] as added (unrounded).
+  std::vector<MaterialPoint> listedPoints() const;
+
+  /// {observations, found, modal_link, modal_link_rate, spread_mm, mean_point_in_link_m: [x, y, z],
+  /// points_mm: [[link, x, y], ...]}; modal_link, spread_mm and mean_point_in_link_m null when no found observation
+  /// lies on the arm (modal_link_rate then 0, or null without found ones; points_mm then []). points_mm: the
+  /// listedPoints() seen from above, link 1 or 2 and the point's x (along the link) and y (across it) in that link's
+  /// frame, in [mm] rounded to 0.1 mm; off-arm observations have no point.
   Json block() const;
 
  private:
   int observations_ = 0;
   int found_ = 0;
-  std::array<std::vector<Eigen::Vector3d>, 2> points_;  // by link - 1, in the link's frame [m]
+  std::vector<MaterialPoint> points_;  // in the order they came, in their link's frame [m]
+  std::array<int, 2> on_link_{{0, 0}};  // how many of points_ lie on link 1, link 2
 };
 
 }  // namespace evaluation

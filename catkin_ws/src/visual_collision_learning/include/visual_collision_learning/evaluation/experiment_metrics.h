@@ -96,7 +96,9 @@ class ExperimentMetrics {
   /// the body-acquisition probes so far, for a progress log.
   std::string bodyAcquisitionProgress() const;
 
-  /// seed, aborted, phases, camera_noise_stddev; body_extraction and sift_matching when they have probes and
+  /// seed, aborted, phases, camera_noise_stddev; arm: {link_length_m: [link 1, link 2] (joint to joint, joint to
+  /// tip), link_width_m: [link 1, link 2]} [m], the scene's (its rendered box per link runs half a width past each
+  /// end, see sim::ArmKinematics::linkBoxSize), for drawing body_tracking's points_mm on the links; body_extraction and sift_matching when they have probes and
   /// data; body_tracking and body_cluster when they have observations; jacobian when `grid` (the final batch grid;
   /// may be null) and learning probes are there, with tracked_point when body_tracking has a point on the arm;
   /// collision_detection and collision_detection_moved when their test sets ran; timing.
