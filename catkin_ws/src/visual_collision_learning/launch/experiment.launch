@@ -10,6 +10,7 @@
   <arg name="phases" default="all" doc="comma-separated phase names, or all"/>
   <arg name="seed" default="1"/>
   <arg name="body" default="tracked" doc="the body the learners follow: tracked (body/tracked, one part of the arm) or cluster (the paper's motion cluster, body)"/>
+  <arg name="body_model" default="" doc="a saved models/body_model.yml: the tracker starts from it, so body_acquisition may be skipped"/>
   <arg name="compare" default="" doc="comma-separated results dirs of other runs (e.g. another noise level) shown beside this one in report.md"/>
   <arg name="noise" default="" doc="camera noise stddev [grey levels] over the scene's simulation/pixel_noise_stddev; empty: the scene's"/>
   <arg name="manager" default="vcl_manager"/>
@@ -33,6 +34,7 @@
   <node pkg="nodelet" type="nodelet" name="body_tracker"
         args="load visual_collision_learning/BodyTracker $(arg manager) --no-bond" output="screen">
     <param name="model_path" value="$(arg results_dir)/models/body_model.yml"/>
+    <param name="load_model" value="$(arg body_model)"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="jacobian_estimator"
         args="load visual_collision_learning/JacobianEstimator $(arg manager) --no-bond" output="screen">
