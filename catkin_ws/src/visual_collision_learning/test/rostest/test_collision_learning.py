@@ -12,6 +12,16 @@ from visual_collision_learning.msg import CollisionState, ExperimentStatus, Grou
 CONTACT_M = 0.01
 
 
+def summary(states):
+    """What the learner made of the learning steps, for the failure messages."""
+    learned = [s for s in states if s.blocked and s.responsible_model > 0]
+    return ('%d collision_state, %d with the joints stopped, %d blocked with the static model responsible; in those '
+            '%d features emerged, %d filtered, %d memorised (%d of them where the joints moved as commanded)' %
+            (len(states), sum(not s.joints_moved for s in states), len(learned), sum(s.emerged for s in learned),
+             sum(s.noise_filtered for s in learned), sum(s.memorised for s in learned),
+             sum(s.memorised for s in learned if s.joints_moved)))
+
+
 class CollisionLearningTest(unittest.TestCase):
     def test_memorises_at_contact_and_recognises_at_the_box(self):
         rospy.init_node('test_collision_learning')
@@ -50,7 +60,10 @@ class CollisionLearningTest(unittest.TestCase):
             # The static model (Eq. 6) was created and became responsible at a contact, and features were memorised.
             self.assertTrue(any(len(s.model_names) == 2 for s in learning), 'the static model was never created')
             memorised = sum(s.memorised for s in learning)
-            self.assertGreater(memorised, 0, 'no feature memorised while pushing into the box')
+            self.assertGreater(memorised, 0, 'no feature memorised while pushing into the box (%s)' % summary(learning))
+            # At a push the box stopped (the joints did not move as commanded), not in a free move misread as one.
+            self.assertTrue(any(s.memorised and not s.joints_moved for s in learning),
+                            'features memorised only where the arm moved freely (%s)' % summary(learning))
             self.assertTrue(all(i in states for i in test), 'a test image got no collision_state')
             contact = [i for i in test if distances.get(i, 1.0) <= CONTACT_M]
             self.assertGreater(len(contact), 0, 'the test set has no contact image')
