@@ -120,6 +120,11 @@ collision_learner:            # paper Sec. 3.3: switched state-transition models
     near_body_px: 80.0
     min_size_px: 0.0
     body_distance: 150.0      # and dropped when this close to a feature seen on the freely moving body (ours)
+  scene_memory:               # ours: drop emerged features already seen at their place in a frame the arm left freely
+    enabled: false            # (measured with emerged_since_last_move: see the README)
+    seen_px: 3.0
+    distance: 150.0
+    per_place: 6              # features kept per 3 x 3 px place (the newest): < 30 MB for 640 x 480
   memory:
     dedup_distance: 100.0
     dedup_px: 3.0

@@ -80,6 +80,7 @@ void CollisionLearnerConfig::validate() const {
   memory.validate();
   paper.validate();
   consistent.validate();
+  scene_memory.validate();
   const std::vector<std::string> known = recognizerNames();
   for (std::size_t i = 0; i < recognizers.size(); ++i) {
     if (std::find(known.begin(), known.end(), recognizers[i]) == known.end()) {
@@ -134,7 +135,8 @@ CollisionLearner::CollisionLearner(const CollisionLearnerConfig& config,
       memory_(std::make_shared<CollisionFeatureMemory>(config_.memory)),
       matcher_(config_.matching),
       switcher_(jacobianOnly(grid_), &makeStaticModel, config_.switcher),
-      body_features_(bodyFeatureLimits()) {
+      body_features_(bodyFeatureLimits()),
+      scene_(config_.scene_memory) {
   for (const std::string& name : config_.recognizers) {
     recognizers_.push_back(makeCollisionRecognizer(name, memory_, config_.paper, config_.consistent));
   }
@@ -258,9 +260,12 @@ StepReport CollisionLearner::step(const StepInput& input) {
     report.emerged_since_earlier_frame = true;
   }
   if (moved) last_moving_before_ = input.before;
+  // The arm left this posture freely: what its frame shows is no contact's.
+  if (config_.scene_memory.enabled && moved && !report.blocked) scene_.add(input.before);
   if (report.learned) {
     report.filtered =
-        filterEmerged(input.after, report.emerged, *noise_, report.body_before.position_px, config_.filter, &body_features_);
+        filterEmerged(input.after, report.emerged, *noise_, report.body_before.position_px, config_.filter, &body_features_,
+                      config_.scene_memory.enabled ? &scene_ : nullptr);
     for (int i : report.filtered.kept) {
       if (memory_->add(CollisionFeature::fromFrame(input.after, i, input.q_before, input.dq_commanded,
                                                    report.body_before.position_px))) {

@@ -53,6 +53,8 @@ std::string toString(DropReason reason) {
       return "noise";
     case DropReason::kBodyFeature:
       return "body_feature";
+    case DropReason::kSeenBefore:
+      return "seen_before";
   }
   return "unknown";
 }
@@ -65,7 +67,7 @@ std::vector<int> emergedFeatures(const vision::FeatureSet& after, const vision::
 EmergedFilterResult filterEmerged(const vision::FeatureSet& after, const std::vector<int>& indices,
                                   const vision::NoiseFeatureStore& noise_store,
                                   const std::optional<Eigen::Vector2d>& body_px, const EmergedFilterConfig& config,
-                                  const vision::NoiseFeatureStore* body_features) {
+                                  const vision::NoiseFeatureStore* body_features, const SceneMemory* scene) {
   config.validate();
   checkFrame("filterEmerged", after, indices);
   if (body_px && !body_px->allFinite()) throw std::invalid_argument("filterEmerged: the body position is not finite");
@@ -86,6 +88,10 @@ EmergedFilterResult filterEmerged(const vision::FeatureSet& after, const std::ve
         result.dropped.push_back(DroppedFeature{i, DropReason::kFarFromBody, d});
         continue;
       }
+    }
+    if (scene && scene->seen(after, i)) {
+      result.dropped.push_back(DroppedFeature{i, DropReason::kSeenBefore, 0.0});
+      continue;
     }
     if (!noise_store.empty()) {
       const double d = noise_store.nearestDistance(after.descriptors.row(i));

@@ -44,6 +44,12 @@ collision::CollisionLearnerConfig readCollisionLearnerConfig(ParamReader& p) {
   consistent.get("max_size_ratio", c.consistent.max_size_ratio);
   consistent.get("min_matches", c.consistent.min_matches);
   consistent.rejectUnknown();
+  ParamReader scene = p.child("scene_memory");
+  scene.get("enabled", c.scene_memory.enabled);
+  scene.get("seen_px", c.scene_memory.seen_px);
+  scene.get("distance", c.scene_memory.distance);
+  scene.get("per_place", c.scene_memory.per_place);
+  scene.rejectUnknown();
   p.get("recognizers", c.recognizers);
   p.get("emerged_since_last_move", c.emerged_since_last_move);
   c.validate();

@@ -12,6 +12,7 @@
 #include "visual_collision_learning/collision/config_error.h"
 #include "visual_collision_learning/collision/consistent_recognizer.h"
 #include "visual_collision_learning/collision/emerged_features.h"
+#include "visual_collision_learning/collision/scene_memory.h"
 #include "visual_collision_learning/collision/model_switcher.h"
 #include "visual_collision_learning/collision/observed_body_motion.h"
 #include "visual_collision_learning/collision/paper_recognizer.h"
@@ -63,6 +64,9 @@ struct CollisionLearnerConfig {
   /// did (with an arm that stops at the contact, the push that cannot move then learns what came with the
   /// move into contact). Measured both ways (see the README): true memorised ~20x more and raised false alarms.
   bool emerged_since_last_move = false;
+  /// Beyond the paper ("emerge ... for the first time"): emerged features already seen at their place in a frame
+  /// the arm left freely are dropped before memorising (SceneMemory).
+  SceneMemoryConfig scene_memory;
 
   /// Throws ConfigError naming the first field out of range ("collision.<group>.<field>",
   /// e.g. "collision.switcher.sigma_px").
@@ -226,6 +230,7 @@ class CollisionLearner {
   /// same image as the one before it, so what emerged "in this new transition" is seen against this frame.
   std::optional<vision::FeatureSet> last_moving_before_;
   vision::NoiseFeatureStore body_features_;
+  SceneMemory scene_;  ///< what was seen where in the frames the arm left freely
 };
 
 }  // namespace collision

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "visual_collision_learning/collision/config_error.h"
+#include "visual_collision_learning/collision/scene_memory.h"
 #include "visual_collision_learning/vision/feature_matcher.h"
 #include "visual_collision_learning/vision/feature_set.h"
 #include "visual_collision_learning/vision/noise_feature_store.h"
@@ -42,9 +43,10 @@ enum class DropReason {
   kBodyUnknown,  ///< the spatial gate is on but no body position was given
   kNoise,        ///< within noise_distance of a noise-store descriptor
   kBodyFeature,  ///< within body_distance of a feature seen on the freely moving body
+  kSeenBefore,   ///< seen at its place before, in a frame the arm left freely (SceneMemory)
 };
 
-/// "too_small", "far_from_body", "body_unknown", "noise", "body_feature".
+/// "too_small", "far_from_body", "body_unknown", "noise", "body_feature", "seen_before".
 std::string toString(DropReason reason);
 
 /// One dropped feature.
@@ -67,8 +69,8 @@ struct EmergedFilterResult {
 /// @throws std::invalid_argument when the frame is malformed or an index is outside it.
 std::vector<int> emergedFeatures(const vision::FeatureSet& after, const vision::MatchResult& match_result);
 
-/// Filters emerged features. The checks run in order: size, spatial gate, noise store (the most expensive last);
-/// a feature is dropped for the first one it fails.
+/// Filters emerged features. The checks run in order: size, spatial gate, seen before (`scene`, when given), noise
+/// store, body features (the most expensive last); a feature is dropped for the first one it fails.
 /// @param body_px x(t) [px]; std::nullopt when unknown (with spatial_gate on, every feature is then dropped with
 ///        kBodyUnknown)
 /// @throws std::invalid_argument when the frame is malformed or an index is outside it; ConfigError when config
@@ -78,7 +80,8 @@ EmergedFilterResult filterEmerged(const vision::FeatureSet& after, const std::ve
                                   const vision::NoiseFeatureStore& noise_store,
                                   const std::optional<Eigen::Vector2d>& body_px,
                                   const EmergedFilterConfig& config = EmergedFilterConfig(),
-                                  const vision::NoiseFeatureStore* body_features = nullptr);
+                                  const vision::NoiseFeatureStore* body_features = nullptr,
+                                  const SceneMemory* scene = nullptr);
 
 }  // namespace collision
 }  // namespace visual_collision_learning
