@@ -105,10 +105,19 @@ class BodyTrackingTest(unittest.TestCase):
         elsewhere = sorted(i for i, label in on_link.items() if label != modal)
         self.assertEqual(elsewhere, [], 'tracked on link %d, but on the other link for commands %s' % (modal, elsewhere))
 
-        # The grid learnt from body/tracked; latched, so a late subscriber gets it.
+        # The grid learnt from body/tracked (latched, so a late subscriber gets it). The estimator learns from the
+        # same messages as the driver waits for, in its own callback queue: on a loaded machine its last cells may
+        # come a moment after the driver is done.
+        deadline = rospy.Time.now() + rospy.Duration(20)
         grid = rospy.wait_for_message('jacobian_grid', JacobianGrid, timeout=10)
+        while list(grid.valid) != [1] * 9 and rospy.Time.now() < deadline:
+            try:
+                grid = rospy.wait_for_message('jacobian_grid', JacobianGrid, timeout=2)
+            except rospy.ROSException:
+                pass
         self.assertEqual((grid.n1, grid.n2), (3, 3))
-        self.assertEqual(list(grid.valid), [1] * 9, 'invalid cells: %s' % list(grid.valid))
+        self.assertEqual(list(grid.valid), [1] * 9, 'invalid cells 20 s after the run: %s (samples %s)' %
+                         (list(grid.valid), list(grid.samples)))
 
 
 if __name__ == '__main__':
