@@ -1,7 +1,8 @@
-// Vision figures for the notes: SIFT, each matcher, mean shift and the whole body detector on a
-// synthetic 640x480 textured frame pair (a textured rectangle moved by (6, 4) px over a textured
+// Vision figures for the notes: SIFT, each matcher, mean shift, the whole body detector and the body model's
+// single-frame localization on a synthetic 640x480 textured frame pair (a textured rectangle moved by (6, 4) px over a textured
 // background, ~2000+ keypoints per frame). Run with `make bench`.
 #include "visual_collision_learning/vision/body_detector.h"
+#include "visual_collision_learning/vision/body_model.h"
 #include "visual_collision_learning/vision/feature_matcher.h"
 #include "visual_collision_learning/vision/mean_shift.h"
 #include "visual_collision_learning/vision/motion_point.h"
@@ -146,6 +147,37 @@ void BM_BodyDetectorOnPrecomputedFeatures(benchmark::State& state) {
   setCounters(state);
 }
 BENCHMARK(BM_BodyDetectorOnPrecomputedFeatures)->Unit(benchmark::kMillisecond);
+
+/// The tracked point's per-frame cost: a model of the patch (its keypoints in the before frame) found in the after
+/// frame by voting and a similarity fit, against every keypoint of the frame.
+void BM_BodyModelLocalize(benchmark::State& state) {
+  std::vector<vision::BodyModelEntry> entries;
+  const vision::FeatureSet& before = fixture().before;
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    const vision::Keypoint& k = before.keypoints[i];
+    if (k.x < 205 || k.x > 395 || k.y < 155 || k.y > 285) continue;  // on the patch, not at its border
+    vision::BodyModelEntry e;
+    e.position = {k.x, k.y};
+    e.angle_deg = k.angle;
+    e.size = k.size;
+    const float* d = before.descriptors.ptr<float>(static_cast<int>(i));
+    std::copy(d, d + vision::kDescriptorSize, e.descriptor.begin());
+    entries.push_back(e);
+  }
+  const vision::BodyModel model(entries, {300.0, 220.0}, static_cast<double>(entries.size()));
+  vision::BodyLocalization r;
+  for (auto _ : state) {
+    r = model.localize(fixture().after);
+    benchmark::DoNotOptimize(r.position);
+  }
+  state.counters["model"] = static_cast<double>(model.size());
+  state.counters["found"] = r.found ? 1.0 : 0.0;
+  state.counters["inliers"] = r.inliers;
+  state.counters["dx"] = r.position.x - 300.0;  // the patch moved by (6, 4)
+  state.counters["dy"] = r.position.y - 220.0;
+  setCounters(state);
+}
+BENCHMARK(BM_BodyModelLocalize)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
