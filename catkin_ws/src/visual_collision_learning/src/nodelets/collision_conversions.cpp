@@ -1,5 +1,7 @@
 #include "collision_conversions.h"
 
+#include "visual_collision_learning/collision/collision_debug_drawer.h"
+
 #include <boost/make_shared.hpp>
 #include <cv_bridge/cv_bridge.h>
 #include <sensor_msgs/image_encodings.h>
@@ -16,6 +18,13 @@ void ImageBuffer::put(const sensor_msgs::ImageConstPtr& image) {
 sensor_msgs::ImageConstPtr ImageBuffer::get(const ros::Time& stamp) const {
   auto it = images_.find(stamp);
   return it == images_.end() ? nullptr : it->second;
+}
+
+sensor_msgs::ImagePtr collisionDebugImage(const sensor_msgs::ImageConstPtr& image, const std_msgs::Header& header,
+                                          const vision::FeatureSet& after, const collision::StepReport& report) {
+  const cv::Mat rgb = cv_bridge::toCvShare(image, sensor_msgs::image_encodings::RGB8)->image;
+  return cv_bridge::CvImage(header, sensor_msgs::image_encodings::RGB8,
+                            collision::drawCollisionDebugImage(rgb, after, report)).toImageMsg();
 }
 
 collision::BodyReading toBodyReading(const BodyObservation& msg) {

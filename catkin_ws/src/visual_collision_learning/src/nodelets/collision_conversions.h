@@ -30,6 +30,11 @@ class ImageBuffer {
   std::map<ros::Time, sensor_msgs::ImageConstPtr> images_;
 };
 
+/// The paper's Figure 4 drawn over the left image (rgb8): emerged, dropped, memorised and recognised features.
+/// @throws cv_bridge::Exception when the image cannot be read as rgb8.
+sensor_msgs::ImagePtr collisionDebugImage(const sensor_msgs::ImageConstPtr& image, const std_msgs::Header& header,
+                                          const vision::FeatureSet& after, const collision::StepReport& report);
+
 /// A body observation as the learner's StepAssembler takes it; before_px is set for a found body.
 collision::BodyReading toBodyReading(const BodyObservation& msg);
 

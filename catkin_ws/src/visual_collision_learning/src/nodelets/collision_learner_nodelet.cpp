@@ -12,10 +12,8 @@
 #include "visual_collision_learning/FeatureFrame.h"
 #include "visual_collision_learning/JacobianGrid.h"
 #include "visual_collision_learning/StepResult.h"
-#include "visual_collision_learning/collision/collision_debug_drawer.h"
 #include "visual_collision_learning/collision/step_assembler.h"
 
-#include <cv_bridge/cv_bridge.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
@@ -43,7 +41,7 @@ class CollisionLearnerNodelet : public nodelet::Nodelet {
   void saveMemory();
 
   // Subscriptions, service and publications
-  ros::Subscriber features_sub_, step_sub_, body_sub_, grid_sub_, image_sub_, depth_sub_, info_sub_;
+  ros::Subscriber features_sub_, step_sub_, body_sub_, cluster_sub_, grid_sub_, image_sub_, depth_sub_, info_sub_;
   ros::ServiceServer set_learning_srv_;
   ros::Publisher state_pub_, debug_pub_, markers_pub_;
 
@@ -68,10 +66,7 @@ void CollisionLearnerNodelet::onInit() {
     ParamReader p = ParamReader::fromNodeHandle(pnh);
     config_ = readCollisionLearnerConfig(p);
     p.get("learning", config_.learning);
-    p.get("max_joint_step", max_probe_step);
-    if (!(max_probe_step > 0 && max_probe_step < 3.2)) throw ParamError(p.fullName("max_joint_step") + ": in (0, 3.2) rad");
-    p.get("stamp_tolerance", stamp_tolerance);
-    if (!(stamp_tolerance >= 0 && stamp_tolerance < 10)) throw ParamError(p.fullName("stamp_tolerance") + ": must be in [0, 10) s");
+    readStepPairing(p, max_probe_step, stamp_tolerance);
     p.get("noise_store_path", noise_store_path_);
     p.get("memory_path", memory_path_);
     p.get("load_memory", load_path);
@@ -114,6 +109,11 @@ void CollisionLearnerNodelet::onInit() {
     std::lock_guard<std::mutex> lock(mutex_);
     assembler_->addBody(toBodyReading(*m));
     process();
+  });
+  // For the emerged-feature filter, the arm's appearance: the clusters' members lie wherever the arm moved most.
+  if (body_topic != "body") cluster_sub_ = nh.subscribe<BodyObservation>("body", 50, [this](const BodyObservationConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    assembler_->addClusterBody(toBodyReading(*m));
   });
   grid_sub_ = nh.subscribe<JacobianGrid>("jacobian_grid", 1, [this](const JacobianGridConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -161,7 +161,8 @@ void CollisionLearnerNodelet::process() {
     collision::StepReport report;
     try {
       if (!item.probe) learner_->resetBodyPosition();  // repositioned: where the body is now is unknown
-      if (item.body && item.body->found) learner_->addBodyFeatures(item.pair.after->features, item.body->members);
+      const auto& seen = item.cluster ? item.cluster : item.body;
+      if (seen && seen->found) learner_->addBodyFeatures(item.pair.after->features, seen->members);
       report = learner_->step(toStepInput(item.pair.before->features, item.pair.after->features, item.pair.step, item.body));
     } catch (const std::exception& e) {
       NODELET_ERROR_THROTTLE(1.0, "command %u: %s", item.pair.step.id, e.what());
@@ -176,9 +177,7 @@ void CollisionLearnerNodelet::process() {
       markers_pub_.publish(visualization_msgs::MarkerArrayConstPtr(markers_.message(header)));
     }
     if (debug_pub_.getNumSubscribers() > 0 && image) {
-      const cv::Mat rgb = cv_bridge::toCvShare(image, "rgb8")->image;
-      const cv::Mat drawn = collision::drawCollisionDebugImage(rgb, item.pair.after->features, report);
-      debug_pub_.publish(cv_bridge::CvImage(header, "rgb8", drawn).toImageMsg());
+      debug_pub_.publish(collisionDebugImage(image, header, item.pair.after->features, report));
     }
   }
 }

@@ -56,4 +56,11 @@ collision::CollisionLearnerConfig readCollisionLearnerConfig(ParamReader& p) {
   return c;
 }
 
+void readStepPairing(ParamReader& p, double& max_probe_step, double& stamp_tolerance) {
+  p.get("max_joint_step", max_probe_step);
+  if (!(max_probe_step > 0 && max_probe_step < 3.2)) throw ParamError(p.fullName("max_joint_step") + ": in (0, 3.2) rad");
+  p.get("stamp_tolerance", stamp_tolerance);
+  if (!(stamp_tolerance >= 0 && stamp_tolerance < 10)) throw ParamError(p.fullName("stamp_tolerance") + ": must be in [0, 10) s");
+}
+
 }  // namespace visual_collision_learning

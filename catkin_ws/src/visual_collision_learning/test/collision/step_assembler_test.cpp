@@ -23,6 +23,14 @@ vision::StepInfo step(std::uint32_t id, std::int64_t stamp, double q_before, dou
 
 std::shared_ptr<const Frame> frame(int n) { return std::make_shared<const Frame>(Frame{n}); }
 
+col::BodyReading reading(std::uint32_t id, bool found, const Eigen::Vector2d& position) {
+  col::BodyReading r;
+  r.id = id;
+  r.found = found;
+  r.position_px = position;
+  return r;
+}
+
 }  // namespace
 
 TEST(StepAssembler, AProbeWaitsForItsBodyARepositioningMoveDoesNot) {
@@ -39,7 +47,7 @@ TEST(StepAssembler, AProbeWaitsForItsBodyARepositioningMoveDoesNot) {
   EXPECT_FALSE(ready[0].probe);
   EXPECT_EQ(ready[0].pair.before->n, 0);
   EXPECT_EQ(ready[0].pair.after->n, 1);
-  a.addBody({2, true, Eigen::Vector2d(10, 20)});
+  a.addBody(reading(2, true, Eigen::Vector2d(10, 20)));
   ready = a.takeReady();
   ASSERT_EQ(ready.size(), 1u);
   EXPECT_TRUE(ready[0].probe);
@@ -50,7 +58,7 @@ TEST(StepAssembler, AProbeWaitsForItsBodyARepositioningMoveDoesNot) {
 
 TEST(StepAssembler, ABodyThatCameFirstIsKeptAndALostOneNeverStallsTheQueue) {
   col::StepAssembler<Frame> a(0, 1e-6, 0.2, 2);
-  a.addBody({1, false, Eigen::Vector2d::Zero()});  // before its step and frames
+  a.addBody(reading(1, false, Eigen::Vector2d::Zero()));  // before its step and frames
   a.addStep(step(0, 0, 0.0, 0.0));
   a.addFrame(0, frame(0));
   double q = 0.0;
@@ -66,4 +74,29 @@ TEST(StepAssembler, ABodyThatCameFirstIsKeptAndALostOneNeverStallsTheQueue) {
   EXPECT_FALSE(ready[1].body.has_value());
   EXPECT_EQ(ready[1].pair.step.id, 2u);
   EXPECT_EQ(ready[2].pair.step.id, 3u);
+}
+
+TEST(StepAssembler, TheClusterRidesAlongWithTheBodyTheLearnerFollowsButIsNeverWaitedFor) {
+  col::StepAssembler<Frame> a(0, 1e-6, 0.2);
+  a.addStep(step(0, 0, 0.0, 0.0));
+  a.addFrame(0, frame(0));
+  a.addStep(step(1, 100, 0.0, 0.05));
+  a.addFrame(100, frame(1));
+  col::BodyReading cluster = reading(1, true, Eigen::Vector2d(30, 40));
+  cluster.members = {4, 7};
+  a.addClusterBody(cluster);
+  EXPECT_TRUE(a.takeReady().empty());  // the probe waits for the body it follows, not for the cluster
+  a.addBody(reading(1, true, Eigen::Vector2d(10, 20)));
+  auto ready = a.takeReady();
+  ASSERT_EQ(ready.size(), 1u);
+  ASSERT_TRUE(ready[0].body && ready[0].cluster);
+  EXPECT_EQ(ready[0].body->position_px, Eigen::Vector2d(10, 20));
+  EXPECT_EQ(ready[0].cluster->members, (std::vector<int>{4, 7}));
+  // A probe whose cluster never came goes on with the body alone.
+  a.addStep(step(2, 200, 0.05, 0.05));
+  a.addFrame(200, frame(2));
+  a.addBody(reading(2, true, Eigen::Vector2d(11, 21)));
+  ready = a.takeReady();
+  ASSERT_EQ(ready.size(), 1u);
+  EXPECT_FALSE(ready[0].cluster.has_value());
 }

@@ -37,6 +37,9 @@ class StepAssembler {
     typename Pairer::Pair pair;
     bool probe = false;
     std::optional<BodyReading> body;  ///< the probe's body observation, if it came
+    /// The motion cluster's observation of the command, if it came before the command was ready (never waited for),
+    /// when the learner follows another body: its members are the arm's appearance wherever it moved most.
+    std::optional<BodyReading> cluster;
   };
 
   /// @param max_probe_step a command whose largest joint displacement exceeds this [rad] is not a probe
@@ -56,6 +59,11 @@ class StepAssembler {
     while (bodies_.size() > 64) bodies_.erase(bodies_.begin());
     collect();
   }
+  /// The motion cluster's observation, kept beside the body the learner follows (Item::cluster).
+  void addClusterBody(const BodyReading& body) {
+    clusters_[body.id] = body;
+    while (clusters_.size() > 64) clusters_.erase(clusters_.begin());
+  }
   /// Steps that could not be paired (see vision::CommandFramePairer::takeDropped).
   std::vector<typename Pairer::Dropped> takeDropped() { return pairer_.takeDropped(); }
 
@@ -70,6 +78,11 @@ class StepAssembler {
         bodies_.erase(b);
       }
       if (front.probe && !front.body && waiting_.size() <= max_waiting_) break;
+      auto c = clusters_.find(front.pair.step.id);
+      if (c != clusters_.end()) {
+        front.cluster = c->second;
+        clusters_.erase(c);
+      }
       out.push_back(std::move(front));
       waiting_.pop_front();
     }
@@ -90,7 +103,7 @@ class StepAssembler {
   double max_probe_step_;
   std::size_t max_waiting_;
   std::deque<Item> waiting_;
-  std::map<std::uint32_t, BodyReading> bodies_;
+  std::map<std::uint32_t, BodyReading> bodies_, clusters_;
 };
 
 }  // namespace collision
