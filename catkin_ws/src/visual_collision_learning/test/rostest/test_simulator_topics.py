@@ -37,7 +37,8 @@ class Recorder:
         self.steps = {}
         self.sim_addresses = set()
         self.probe_addresses = []
-        self.subs = [rospy.Subscriber(t, c, self.on_msg, t, queue_size=50) for t, c in TOPICS.items()]
+        self.topic_subs = [rospy.Subscriber(t, c, self.on_msg, t, queue_size=50) for t, c in TOPICS.items()]
+        self.subs = list(self.topic_subs)
         self.subs.append(rospy.Subscriber('simulator/message_addresses', UInt64MultiArray, self.on_sim_addr, queue_size=50))
         self.subs.append(rospy.Subscriber('probe/received_addresses', UInt64MultiArray, self.on_probe_addr, queue_size=50))
 
@@ -79,9 +80,11 @@ class SimulatorTopicsTest(unittest.TestCase):
         rospy.wait_for_service('sim/set_obstacles', TIMEOUT)
         cls.set_obstacles = rospy.ServiceProxy('sim/set_obstacles', SetObstacles)
         cls.next_id = 100
-        # Wait until the simulator sees our publisher, or the first command is lost.
+        # Wait until the simulator sees our publisher and we see its topics, or the first command or its answer is
+        # lost (on a loaded machine the subscriptions connect a while after the service is up).
         deadline = rospy.get_time() + TIMEOUT
-        while cls.pub.get_num_connections() == 0 and rospy.get_time() < deadline:
+        while rospy.get_time() < deadline and (cls.pub.get_num_connections() == 0 or
+                                               any(s.get_num_connections() == 0 for s in cls.rec.topic_subs)):
             rospy.sleep(0.05)
 
     def command(self, q, mode=MotorCommand.RELATIVE):
