@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace visual_collision_learning {
@@ -32,6 +33,24 @@ std::optional<int> ImageGrid::cellOf(const Eigen::Vector2d& px) const {
 Eigen::Vector2d ImageGrid::centre(int cell) const {
   const Eigen::Vector2d size = cellSize();
   return {x_min + (cell % m1 + 0.5) * size.x(), y_min + (cell / m1 + 0.5) * size.y()};
+}
+
+ImageGrid gridOverPositions(const std::vector<Eigen::Vector2d>& positions, int m1, int m2, double margin_px) {
+  if (!(margin_px >= 0 && std::isfinite(margin_px))) throw ConfigError("planning.grid.margin_px", mustBe(">= 0", margin_px));
+  ImageGrid g;
+  g.x_min = g.y_min = std::numeric_limits<double>::infinity();
+  g.x_max = g.y_max = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector2d& p : positions) {
+    if (!p.allFinite()) continue;
+    g.x_min = std::min(g.x_min, p.x() - margin_px);
+    g.x_max = std::max(g.x_max, p.x() + margin_px);
+    g.y_min = std::min(g.y_min, p.y() - margin_px);
+    g.y_max = std::max(g.y_max, p.y() + margin_px);
+  }
+  g.m1 = m1;
+  g.m2 = m2;
+  g.validate();
+  return g;
 }
 
 std::string toString(Action action) {

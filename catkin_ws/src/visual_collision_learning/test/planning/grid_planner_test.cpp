@@ -57,6 +57,23 @@ TEST(ImageGrid, CellsCentresAndTheBorder) {
   EXPECT_EQ(planning::toString(Action::kLeft), "left");
 }
 
+TEST(ImageGrid, OverTheBodyPositionsSeenWhileLearning) {
+  const planning::ImageGrid g =
+      planning::gridOverPositions({{141.3, 100}, {389.1, 77.8}, {200, 266.6}, {std::nan(""), 1e6}}, 10, 10, 5.0);
+  EXPECT_DOUBLE_EQ(g.x_min, 136.3);
+  EXPECT_DOUBLE_EQ(g.x_max, 394.1);
+  EXPECT_DOUBLE_EQ(g.y_min, 72.8);
+  EXPECT_DOUBLE_EQ(g.y_max, 271.6);
+  EXPECT_EQ(g.cellCount(), 100);
+  try {
+    planning::gridOverPositions({{10, 10}, {10, 50}}, 10, 10);  // one x only
+    FAIL() << "no exception";
+  } catch (const planning::ConfigError& e) {
+    EXPECT_EQ(e.parameter(), "planning.grid.x_max");
+  }
+  EXPECT_THROW(planning::gridOverPositions({}, 10, 10), planning::ConfigError);
+}
+
 TEST(GridPlanner, ValuesAreTheDiscountedStepsToTheTarget) {
   planning::GridPlanner p(fiveByFive());
   p.setTarget(12);  // the centre

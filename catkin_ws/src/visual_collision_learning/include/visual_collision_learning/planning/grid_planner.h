@@ -28,6 +28,11 @@ struct ImageGrid {
   Eigen::Vector2d cellSize() const { return {(x_max - x_min) / m1, (y_max - y_min) / m2}; }
 };
 
+/// The grid over the extent of the body positions seen while learning (the paper's camera gave
+/// 141.3 <= x <= 389.1, 77.8 <= y <= 266.6 px), widened by margin_px [>= 0] on every side; non-finite positions are
+/// skipped. @throws ConfigError ("planning.grid.x_max" / "y_max") when fewer than two distinct x or y remain.
+ImageGrid gridOverPositions(const std::vector<Eigen::Vector2d>& positions, int m1, int m2, double margin_px = 0.0);
+
 /// The four actions of the paper: to the neighbour cell up (-y), down (+y), left (-x) or right (+x).
 enum class Action { kUp = 0, kDown = 1, kLeft = 2, kRight = 3 };
 constexpr int kActionCount = 4;
