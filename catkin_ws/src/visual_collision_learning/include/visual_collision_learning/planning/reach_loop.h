@@ -1,0 +1,70 @@
+#pragma once
+
+#include "visual_collision_learning/jacobian/jacobian_grid.h"
+#include "visual_collision_learning/planning/grid_planner.h"
+#include "visual_collision_learning/planning/image_controller.h"
+
+#include <Eigen/Core>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace visual_collision_learning {
+namespace planning {
+
+/// What the arm and the learners report after one command: the tracked body and whether the static model (Eq. 6)
+/// took over or collision-relevant features were seen.
+struct ReachObservation {
+  bool found = false;                                ///< the body was observed
+  Eigen::Vector2d body_px = Eigen::Vector2d::Zero();  ///< [px]
+  Eigen::Vector2d q = Eigen::Vector2d::Zero();        ///< joint reading [rad]
+  bool blocked = false;  ///< the static model became responsible, or collision-relevant features were recognised
+};
+
+/// The arm as the reach loop drives it: one RELATIVE command, then what was seen after it.
+class ReachArm {
+ public:
+  virtual ~ReachArm() = default;
+  /// @throws std::runtime_error when the arm or its observation does not answer (the loop ends with the reason).
+  virtual ReachObservation move(const Eigen::Vector2d& dq) = 0;
+};
+
+struct ReachConfig {
+  double goal_threshold_px = 0.0;  ///< reached within this of the target [px]; 0: half the smaller cell side
+  int max_steps = 200;             ///< in [1, 100000]
+  ControllerConfig controller;
+
+  /// Throws ConfigError naming the first field out of range ("planning.reach.<field>", "planning.controller.<field>").
+  void validate() const;
+};
+
+/// One step of the loop, for an action's feedback.
+struct ReachFeedback {
+  int step = 0;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< body [px]
+  double value = 0;                                    ///< V of its cell
+};
+
+struct ReachResult {
+  bool success = false;
+  int steps = 0;                       ///< commands sent
+  std::vector<Eigen::Vector2d> path;   ///< body positions, the start first [px]
+  int blocked = 0;                     ///< commands after which the transition tried was switched to Eq. 6
+  std::string reason;                  ///< why not, on failure
+};
+
+/// The paper's reaching with obstacle avoidance (§3.4, Figures 9-10), closed-loop: from the body's cell the greedy
+/// action of `planner` gives the neighbour cell; controlStep() turns the step to its centre into dq; after each
+/// command the observation gives the new state. When a command leaves the body in its cell and the observation
+/// says blocked, that (cell, action) is switched to the static model and value iteration runs again, so the plan
+/// goes around. Ends with success within goal_threshold_px of the target, or with a reason: the target or the body
+/// outside the grid, no body, an unreachable target, no valid Jacobian, max_steps, or the arm's own error.
+/// `planner` keeps what was learnt (its blocked transitions) for the next goal.
+/// @throws ConfigError when `config` is out of range.
+ReachResult reach(GridPlanner& planner, const jacobian::JacobianGrid& jacobians, ReachArm& arm,
+                  const ReachObservation& start, const Eigen::Vector2d& target_px, const ReachConfig& config,
+                  const std::function<void(const ReachFeedback&)>& feedback = {});
+
+}  // namespace planning
+}  // namespace visual_collision_learning

@@ -1,0 +1,149 @@
+#include "visual_collision_learning/planning/reach_loop.h"
+
+#include "visual_collision_learning/planning/config_error.h"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+
+namespace jac = visual_collision_learning::jacobian;
+namespace planning = visual_collision_learning::planning;
+
+namespace {
+
+constexpr double kPxPerRad = 200.0;  // the camera: body = 200 q [px], J = 200 I
+
+jac::JacobianGrid uniformJacobian() {
+  jac::JacobianGridSpec spec;
+  spec.n1 = 2;
+  spec.n2 = 2;
+  spec.q_min = Eigen::Vector2d(-1, -1);
+  spec.q_max = Eigen::Vector2d(1, 1);
+  jac::JacobianGrid g(spec);
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      jac::JacobianCell cell;
+      cell.J = kPxPerRad * Eigen::Matrix2d::Identity();
+      cell.valid = true;
+      cell.samples = 4;
+      g.setCell(i, j, cell);
+    }
+  }
+  return g;
+}
+
+/// 100 x 100 px in 5 x 5 cells of 20 px.
+planning::ImageGrid fiveByFive() {
+  planning::ImageGrid g;
+  g.x_min = g.y_min = 0;
+  g.x_max = g.y_max = 100;
+  g.m1 = g.m2 = 5;
+  return g;
+}
+
+/// An arm seen from above: the body at 200 q px. A command that would put the body inside `wall` leaves it where it
+/// was and is reported blocked (the static model took over), as an arm stopped by an obstacle.
+class FakeArm : public planning::ReachArm {
+ public:
+  FakeArm(const Eigen::Vector2d& body_px, std::function<bool(const Eigen::Vector2d&)> wall)
+      : q_(body_px / kPxPerRad), wall_(std::move(wall)) {}
+  planning::ReachObservation move(const Eigen::Vector2d& dq) override {
+    ++commands;
+    planning::ReachObservation o;
+    const Eigen::Vector2d next = q_ + dq;
+    o.blocked = wall_(kPxPerRad * next);
+    if (!o.blocked) q_ = next;
+    o.found = true;
+    o.q = q_;
+    o.body_px = kPxPerRad * q_;
+    visited.push_back(o.body_px);
+    return o;
+  }
+  planning::ReachObservation now() const { return {true, kPxPerRad * q_, q_, false}; }
+  int commands = 0;
+  std::vector<Eigen::Vector2d> visited;
+
+ private:
+  Eigen::Vector2d q_;
+  std::function<bool(const Eigen::Vector2d&)> wall_;
+};
+
+bool noWall(const Eigen::Vector2d&) { return false; }
+
+}  // namespace
+
+TEST(ReachLoop, ReachesATargetInFreeSpaceAlongTheGrid) {
+  planning::GridPlanner planner(fiveByFive());
+  FakeArm arm({10, 10}, noWall);
+  std::vector<planning::ReachFeedback> fed;
+  const planning::ReachResult r = planning::reach(planner, uniformJacobian(), arm, arm.now(), {90, 10}, {},
+                                                  [&](const planning::ReachFeedback& f) { fed.push_back(f); });
+  ASSERT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.blocked, 0);
+  EXPECT_EQ(r.steps, arm.commands);
+  EXPECT_EQ(r.path.size(), static_cast<std::size_t>(r.steps) + 1);
+  EXPECT_LE((r.path.back() - Eigen::Vector2d(90, 10)).norm(), 10.0);  // half a cell
+  for (const Eigen::Vector2d& p : r.path) EXPECT_NEAR(p.y(), 10.0, 0.5);  // straight along the top row
+  ASSERT_FALSE(fed.empty());
+  EXPECT_LT(fed.front().value, fed.back().value);  // the value rises towards the target
+}
+
+TEST(ReachLoop, AWallIsLearntOnContactAndGoneAround) {
+  // A wall across the top rows between the start and the target: x in [40, 60), y < 60.
+  auto wall = [](const Eigen::Vector2d& p) { return p.x() >= 40 && p.x() < 60 && p.y() < 60; };
+  planning::GridPlanner planner(fiveByFive());
+  FakeArm arm({10, 10}, wall);
+  const planning::ReachResult r = planning::reach(planner, uniformJacobian(), arm, arm.now(), {90, 10}, {});
+  ASSERT_TRUE(r.success) << r.reason;
+  EXPECT_GE(r.blocked, 1);
+  EXPECT_GE(planner.blockedCount(), 1u);
+  for (const Eigen::Vector2d& p : r.path) EXPECT_FALSE(wall(p)) << p.transpose();
+  bool below = false;
+  for (const Eigen::Vector2d& p : r.path) below = below || p.y() >= 60;
+  EXPECT_TRUE(below) << "the path did not go around the wall";
+  // What was learnt stays: the same goal again goes around without touching the wall.
+  FakeArm again({10, 10}, wall);
+  const planning::ReachResult second = planning::reach(planner, uniformJacobian(), again, again.now(), {90, 10}, {});
+  ASSERT_TRUE(second.success) << second.reason;
+  EXPECT_LE(second.blocked, r.blocked);  // no edge learnt twice
+  EXPECT_LE(second.steps, r.steps);
+}
+
+TEST(ReachLoop, AnEnclosedTargetEndsWithAReasonNotAHang) {
+  // The target's cell (the centre) walled in on every side.
+  auto ring = [](const Eigen::Vector2d& p) {
+    const bool inner = p.x() >= 40 && p.x() < 60 && p.y() >= 40 && p.y() < 60;
+    const bool outer = p.x() >= 25 && p.x() < 75 && p.y() >= 25 && p.y() < 75;
+    return outer && !inner;
+  };
+  planning::GridPlanner planner(fiveByFive());
+  FakeArm arm({10, 10}, ring);
+  planning::ReachConfig c;
+  c.max_steps = 500;
+  const planning::ReachResult r = planning::reach(planner, uniformJacobian(), arm, arm.now(), {50, 50}, c);
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.reason.find("cannot be reached"), std::string::npos) << r.reason;
+  EXPECT_LT(r.steps, 500);
+}
+
+TEST(ReachLoop, BadGoalsAndMissingPiecesEndWithAReason) {
+  planning::GridPlanner planner(fiveByFive());
+  FakeArm arm({10, 10}, noWall);
+  planning::ReachResult r = planning::reach(planner, uniformJacobian(), arm, arm.now(), {150, 10}, {});
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.reason.find("outside"), std::string::npos);
+  planning::ReachObservation lost;  // found = false
+  r = planning::reach(planner, uniformJacobian(), arm, lost, {90, 10}, {});
+  EXPECT_NE(r.reason.find("no body"), std::string::npos);
+  jac::JacobianGrid empty(uniformJacobian().spec());  // no valid cell
+  r = planning::reach(planner, empty, arm, arm.now(), {90, 10}, {});
+  EXPECT_NE(r.reason.find("Jacobian"), std::string::npos);
+  EXPECT_EQ(arm.commands, 0);
+  planning::ReachConfig few;
+  few.max_steps = 2;
+  r = planning::reach(planner, uniformJacobian(), arm, arm.now(), {90, 90}, few);
+  EXPECT_NE(r.reason.find("within 2 steps"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.steps, 2);
+  few.max_steps = 0;
+  EXPECT_THROW(planning::reach(planner, uniformJacobian(), arm, arm.now(), {90, 90}, few), planning::ConfigError);
+}
