@@ -1,5 +1,7 @@
 #include "visual_collision_learning/planning/image_controller.h"
 
+#include "jacobian_fixture.h"
+
 #include "visual_collision_learning/planning/config_error.h"
 
 #include <gtest/gtest.h>
@@ -9,25 +11,9 @@ namespace planning = visual_collision_learning::planning;
 
 namespace {
 
-/// A 2 x 2 grid over [0, 1]^2 rad with the same J in every cell (or none valid).
+/// The same J in every cell over [0, 1]^2 rad (or no valid cell).
 jac::JacobianGrid grid(const Eigen::Matrix2d& J, bool valid = true) {
-  jac::JacobianGridSpec spec;
-  spec.n1 = 2;
-  spec.n2 = 2;
-  spec.q_min = Eigen::Vector2d(0, 0);
-  spec.q_max = Eigen::Vector2d(1, 1);
-  jac::JacobianGrid g(spec);
-  if (!valid) return g;
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) {
-      jac::JacobianCell cell;
-      cell.J = J;
-      cell.valid = true;
-      cell.samples = 4;
-      g.setCell(i, j, cell);
-    }
-  }
-  return g;
+  return planning::test::uniformJacobianGrid(J, 0.0, 1.0, valid);
 }
 
 Eigen::Matrix2d someJ() {

@@ -1,5 +1,7 @@
 #include "visual_collision_learning/planning/reach_loop.h"
 
+#include "jacobian_fixture.h"
+
 #include "visual_collision_learning/planning/config_error.h"
 
 #include <gtest/gtest.h>
@@ -14,22 +16,7 @@ namespace {
 constexpr double kPxPerRad = 200.0;  // the camera: body = 200 q [px], J = 200 I
 
 jac::JacobianGrid uniformJacobian() {
-  jac::JacobianGridSpec spec;
-  spec.n1 = 2;
-  spec.n2 = 2;
-  spec.q_min = Eigen::Vector2d(-1, -1);
-  spec.q_max = Eigen::Vector2d(1, 1);
-  jac::JacobianGrid g(spec);
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) {
-      jac::JacobianCell cell;
-      cell.J = kPxPerRad * Eigen::Matrix2d::Identity();
-      cell.valid = true;
-      cell.samples = 4;
-      g.setCell(i, j, cell);
-    }
-  }
-  return g;
+  return planning::test::uniformJacobianGrid(kPxPerRad * Eigen::Matrix2d::Identity(), -1.0, 1.0);
 }
 
 /// 100 x 100 px in 5 x 5 cells of 20 px.
