@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
@@ -18,8 +19,8 @@ void ImageGrid::validate() const {
   if (!std::isfinite(y_min) || !std::isfinite(y_max) || !(y_min < y_max)) {
     throw ConfigError(p + "y_max", "must be finite and above y_min = " + std::to_string(y_min) + ", got " + std::to_string(y_max));
   }
-  if (m1 < 2 || m1 > 1000) throw ConfigError(p + "m1", mustBe("in [2, 1000]", m1));
-  if (m2 < 2 || m2 > 1000) throw ConfigError(p + "m2", mustBe("in [2, 1000]", m2));
+  if (m1 < 2 || m1 > 1024) throw ConfigError(p + "m1", mustBe("in [2, 1024]", m1));
+  if (m2 < 2 || m2 > 1024) throw ConfigError(p + "m2", mustBe("in [2, 1024]", m2));
 }
 
 std::optional<int> ImageGrid::cellOf(const Eigen::Vector2d& px) const {
@@ -89,13 +90,31 @@ void ValueIterationConfig::validate() const {
   if (max_iterations < 1 || max_iterations > 10000000) throw ConfigError(p + "max_iterations", mustBe("in [1, 1e7]", max_iterations));
 }
 
+namespace {
+
+constexpr std::uint8_t bit(Action action) { return static_cast<std::uint8_t>(1u << static_cast<unsigned>(action)); }
+
+/// Index step of each action on a grid m1 cells wide, in Action's order.
+std::array<int, kActionCount> steps(int m1) { return {-m1, m1, -1, 1}; }
+
+}  // namespace
+
 GridPlanner::GridPlanner(const ImageGrid& grid, const ValueIterationConfig& config) : grid_(grid), config_(config) {
   grid_.validate();
   config_.validate();
   const auto n = static_cast<std::size_t>(grid_.cellCount());
   blocked_.assign(n, {false, false, false, false});
+  moves_.resize(n);
+  for (int c = 0; c < grid_.cellCount(); ++c) {
+    std::uint8_t m = 0;
+    for (int a = 0; a < kActionCount; ++a) {
+      if (neighbour(grid_, c, static_cast<Action>(a))) m |= bit(static_cast<Action>(a));
+    }
+    moves_[static_cast<std::size_t>(c)] = m;
+  }
   value_.assign(n, 0.0);
-  reachable_.assign(n, false);
+  reachable_.assign(n, 0);
+  order_.reserve(n);
 }
 
 void GridPlanner::checkCell(int cell, const char* what) const {
@@ -115,6 +134,7 @@ bool GridPlanner::block(int cell, Action action) {
   bool& b = blocked_[static_cast<std::size_t>(cell)][static_cast<std::size_t>(action)];
   if (b) return false;
   b = true;
+  moves_[static_cast<std::size_t>(cell)] &= static_cast<std::uint8_t>(~bit(action));
   ++blocked_count_;
   return true;
 }
@@ -135,42 +155,86 @@ std::vector<std::pair<int, Action>> GridPlanner::blockedTransitions() const {
 }
 
 int GridPlanner::next(int cell, Action action) const {
-  if (blocked_[static_cast<std::size_t>(cell)][static_cast<std::size_t>(action)]) return cell;  // Eq. 6: it stays
-  return neighbour(grid_, cell, action).value_or(cell);
+  // Eq. 6: a blocked transition or a step off the grid stays.
+  if (!(moves_[static_cast<std::size_t>(cell)] & bit(action))) return cell;
+  return cell + steps(grid_.m1)[static_cast<std::size_t>(action)];
 }
 
 int GridPlanner::solve() {
   if (!target_) throw std::logic_error("GridPlanner::solve: no target set");
-  std::fill(value_.begin(), value_.end(), 0.0);
-  // Reachability exactly, not from the values (their gap to "never" shrinks as gamma^d).
-  std::fill(reachable_.begin(), reachable_.end(), false);
-  std::vector<int> frontier{*target_};
-  reachable_[static_cast<std::size_t>(*target_)] = true;
-  while (!frontier.empty()) {
-    const int to = frontier.back();
-    frontier.pop_back();
-    // Only a neighbour can step into `to`: the one on the side opposite to its action.
-    static constexpr std::array<Action, kActionCount> kOpposite{Action::kDown, Action::kUp, Action::kRight, Action::kLeft};
+  const int n = grid_.cellCount(), m1 = grid_.m1, target = *target_;
+  const double gamma = config_.gamma;
+  // Below V* everywhere, so every backup can only raise a value towards V*, and one that follows a neighbour already
+  // exact is exact.
+  std::fill(value_.begin(), value_.end(), -1.0 / (1.0 - gamma));
+  value_[static_cast<std::size_t>(target)] = 0.0;  // absorbing, never backed up
+  double* const v = value_.data();
+  const std::uint8_t* const moves = moves_.data();
+  std::uint8_t* const reached = reachable_.data();
+  // One Bellman backup in place, V(c) = -1 + gamma max_a V(s'_a) with s'_a = c where action a stays; returns |change|.
+  const auto backup = [v, moves, m1, gamma](int c) {
+    const std::uint8_t m = moves[c];
+    const double up = v[m & bit(Action::kUp) ? c - m1 : c];
+    const double down = v[m & bit(Action::kDown) ? c + m1 : c];
+    const double left = v[m & bit(Action::kLeft) ? c - 1 : c];
+    const double right = v[m & bit(Action::kRight) ? c + 1 : c];
+    const double backed_up = -1.0 + gamma * std::max(std::max(up, down), std::max(left, right));
+    const double change = std::abs(backed_up - v[c]);
+    v[c] = backed_up;
+    return change;
+  };
+
+  // Sweep 1 backs the cells up in the order a breadth-first search back from the target (over the transitions
+  // unblocked now) reaches them: a cell d steps away comes after all those d - 1 away, one of which it steps to.
+  // The search is also what reachable() answers from, exactly: the values' gap to "never" shrinks as gamma^d.
+  const std::array<int, kActionCount> step = steps(m1);
+  std::fill(reachable_.begin(), reachable_.end(), 0);
+  order_.clear();
+  order_.push_back(target);
+  reached[target] = 1;
+  for (std::size_t head = 0; head < order_.size(); ++head) {
+    const int to = order_[head];
     for (int a = 0; a < kActionCount; ++a) {
-      const std::optional<int> c = neighbour(grid_, to, kOpposite[static_cast<std::size_t>(a)]);
-      if (!c || reachable_[static_cast<std::size_t>(*c)] || next(*c, static_cast<Action>(a)) != to) continue;
-      reachable_[static_cast<std::size_t>(*c)] = true;
-      frontier.push_back(*c);
+      // The only cell that action a can bring to `to`. When `to` is on the border this index is off the grid or
+      // on the far side of it, where bit a is clear.
+      const int from = to - step[static_cast<std::size_t>(a)];
+      if (from < 0 || from >= n || reached[from] || !(moves[from] & bit(static_cast<Action>(a)))) continue;
+      reached[from] = 1;
+      order_.push_back(from);
     }
   }
-  for (int sweep = 1; sweep <= config_.max_iterations; ++sweep) {
-    double change = 0;
-    for (int c = 0; c < grid_.cellCount(); ++c) {
-      if (c == *target_) continue;  // absorbing, V = 0
-      double best = -std::numeric_limits<double>::infinity();
-      for (int a = 0; a < kActionCount; ++a) best = std::max(best, q(c, static_cast<Action>(a)));
-      change = std::max(change, std::abs(best - value_[static_cast<std::size_t>(c)]));
-      value_[static_cast<std::size_t>(c)] = best;
+  // A pass of its own: backups inside the search made solve() 1.4x slower on 1024 x 1024, the search's branches
+  // keeping the value loads (a row apart, cache misses) from overlapping as they do here.
+  double change = 0;
+  for (std::size_t k = 1; k < order_.size(); ++k) change = std::max(change, backup(order_[k]));
+  // Then the cells that never arrive: each steps only to such cells or stays, so each is at its fixed point
+  // -1 / (1 - gamma) already, up to rounding.
+  if (order_.size() < static_cast<std::size_t>(n)) {
+    for (int c = 0; c < n; ++c) {
+      if (!reached[c]) change = std::max(change, backup(c));
     }
-    if (change <= config_.tolerance) return sweep;
   }
-  throw std::runtime_error("GridPlanner::solve: no convergence within " + std::to_string(config_.max_iterations) +
-                           " sweeps (tolerance " + std::to_string(config_.tolerance) + ")");
+
+  // Every value is exact now (or within rounding), so later sweeps only confirm. They go red-black, first the cells
+  // of even i + j, then the odd ones, whose neighbours are all of the other colour: no backup waits for the one just
+  // before, as in memory order through the left neighbour, which made the confirming sweep several times slower.
+  const int m2 = grid_.m2;
+  int sweep = 1;
+  while (change > config_.tolerance) {
+    if (++sweep > config_.max_iterations) {
+      throw std::runtime_error("GridPlanner::solve: no convergence within " + std::to_string(config_.max_iterations) +
+                               " sweeps (tolerance " + std::to_string(config_.tolerance) + ")");
+    }
+    change = 0;
+    for (int colour = 0; colour < 2; ++colour) {
+      for (int j = 0; j < m2; ++j) {
+        for (int c = m1 * j + (j + colour) % 2; c < m1 * (j + 1); c += 2) {
+          if (c != target) change = std::max(change, backup(c));
+        }
+      }
+    }
+  }
+  return sweep;
 }
 
 double GridPlanner::q(int cell, Action action) const {
@@ -181,7 +245,7 @@ double GridPlanner::q(int cell, Action action) const {
 
 bool GridPlanner::reachable(int cell) const {
   checkCell(cell, "reachable");
-  return reachable_[static_cast<std::size_t>(cell)];
+  return reachable_[static_cast<std::size_t>(cell)] != 0;
 }
 
 std::optional<Action> GridPlanner::greedy(int cell) const {

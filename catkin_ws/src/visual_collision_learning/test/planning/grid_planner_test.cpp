@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
+#include <vector>
 
 namespace planning = visual_collision_learning::planning;
 using planning::Action;
@@ -35,6 +38,50 @@ std::vector<int> path(const planning::GridPlanner& p, int start) {
     cells.push_back(*planning::neighbour(p.grid(), cells.back(), *a));
   }
   return cells;
+}
+
+/// side x side px in 1 px cells.
+planning::ImageGrid square(int side) {
+  planning::ImageGrid g;
+  g.x_min = g.y_min = 0;
+  g.x_max = g.y_max = side;
+  g.m1 = g.m2 = side;
+  return g;
+}
+
+constexpr int kNever = INT_MAX;
+
+/// The fewest unblocked steps from every cell to the target (kNever: none), relaxed to a fixed point over the
+/// planner's own blocked() and neighbour(), so sharing nothing with solve()'s search.
+std::vector<int> stepsToTarget(const planning::GridPlanner& p) {
+  std::vector<int> d(static_cast<std::size_t>(p.grid().cellCount()), kNever);
+  d[static_cast<std::size_t>(*p.target())] = 0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int c = 0; c < p.grid().cellCount(); ++c) {
+      for (int a = 0; a < planning::kActionCount; ++a) {
+        const std::optional<int> to = planning::neighbour(p.grid(), c, static_cast<Action>(a));
+        if (!to || p.blocked(c, static_cast<Action>(a)) || d[static_cast<std::size_t>(*to)] == kNever) continue;
+        if (d[static_cast<std::size_t>(*to)] + 1 < d[static_cast<std::size_t>(c)]) {
+          d[static_cast<std::size_t>(c)] = d[static_cast<std::size_t>(*to)] + 1;
+          changed = true;
+        }
+      }
+    }
+  }
+  return d;
+}
+
+/// A wall between (i - 1, j) and (i, j), blocked both ways.
+void wallLeftOf(planning::GridPlanner& p, int i, int j) {
+  p.block(p.grid().index(i - 1, j), Action::kRight);
+  p.block(p.grid().index(i, j), Action::kLeft);
+}
+
+/// A wall between (i, j - 1) and (i, j), blocked both ways.
+void wallAbove(planning::GridPlanner& p, int i, int j) {
+  p.block(p.grid().index(i, j - 1), Action::kDown);
+  p.block(p.grid().index(i, j), Action::kUp);
 }
 
 }  // namespace
@@ -149,4 +196,145 @@ TEST(GridPlanner, BadInputIsRefusedWithItsName) {
   EXPECT_THROW(p.solve(), std::logic_error);  // no target
   EXPECT_THROW(p.setTarget(25), std::out_of_range);
   EXPECT_THROW(p.block(-1, Action::kUp), std::out_of_range);
+}
+
+TEST(GridPlanner, ConvergesInTwoSweepsOnAFreeGridAndBehindAWall) {
+  planning::GridPlanner p(square(50));
+  p.setTarget(0);  // the top-left corner, the farthest cell 98 steps away
+  const int free_sweeps = p.solve();
+  EXPECT_GE(free_sweeps, 2);  // the first one moves every value
+  EXPECT_LE(free_sweeps, 3);
+  EXPECT_NEAR(p.value(p.grid().index(49, 49)), valueAt(98), 1e-9);
+  // A wall down the middle with a gap at the bottom: the top-right corner is 49 down, 49 left and 49 up away.
+  for (int j = 0; j < 49; ++j) wallLeftOf(p, 25, j);
+  const int wall_sweeps = p.solve();
+  EXPECT_GE(wall_sweeps, 2);
+  EXPECT_LE(wall_sweeps, 3);
+  EXPECT_NEAR(p.value(p.grid().index(49, 0)), valueAt(147), 1e-9);
+  EXPECT_NEAR(p.value(p.grid().index(24, 0)), valueAt(24), 1e-9);  // this side of the wall: straight left
+}
+
+TEST(GridPlanner, ValuesAreTheClosedFormOfTheStepsThroughAMaze) {
+  planning::ValueIterationConfig config;
+  config.gamma = 0.95;
+  config.tolerance = 1e-12;
+  planning::GridPlanner p(square(20), config);
+  p.setTarget(p.grid().index(12, 3));
+  // Three walls across, gaps at alternate ends: a serpentine.
+  for (int j = 0; j < 20; ++j) {
+    if (j != 19) wallLeftOf(p, 5, j);
+    if (j != 0) wallLeftOf(p, 10, j);
+    if (j != 19) wallLeftOf(p, 15, j);
+  }
+  // A cage whose way out is blocked and whose way in is not: its 3 x 3 cells can never arrive.
+  for (int k = 16; k <= 18; ++k) {
+    p.block(p.grid().index(k, 8), Action::kUp);
+    p.block(p.grid().index(k, 10), Action::kDown);
+    p.block(p.grid().index(16, k - 8), Action::kLeft);
+    p.block(p.grid().index(18, k - 8), Action::kRight);
+  }
+  // A one-way room: in blocked, out open, so its cells arrive but nothing passes through it.
+  for (int k = 1; k <= 3; ++k) {
+    p.block(p.grid().index(k, 13), Action::kDown);
+    p.block(p.grid().index(k, 17), Action::kUp);
+    p.block(p.grid().index(0, k + 13), Action::kRight);
+    p.block(p.grid().index(4, k + 13), Action::kLeft);
+  }
+  const int sweeps = p.solve();
+  EXPECT_LE(sweeps, 3);
+  const std::vector<int> d = stepsToTarget(p);
+  const double never = -1.0 / (1.0 - config.gamma);  // valueAt(d) as d -> infinity
+  int unreachable = 0, longest_detour = 0;
+  for (int c = 0; c < p.grid().cellCount(); ++c) {
+    const int steps = d[static_cast<std::size_t>(c)];
+    if (steps == kNever) {
+      ++unreachable;
+      EXPECT_FALSE(p.reachable(c)) << "cell " << c;
+      EXPECT_EQ(p.greedy(c), std::nullopt) << "cell " << c;
+      EXPECT_NEAR(p.value(c), never, 1e-9) << "cell " << c;
+    } else {
+      EXPECT_TRUE(p.reachable(c)) << "cell " << c;
+      EXPECT_NEAR(p.value(c), valueAt(steps, config.gamma), 1e-10) << "cell " << c << ", " << steps << " steps";
+      longest_detour = std::max(longest_detour, steps - std::abs(c % 20 - 12) - std::abs(c / 20 - 3));
+    }
+  }
+  EXPECT_EQ(unreachable, 9);  // the cage, and only the cage
+  EXPECT_GE(longest_detour, 30) << "the maze makes no real detour";
+  EXPECT_TRUE(p.reachable(p.grid().index(2, 15)));  // inside the one-way room
+}
+
+TEST(GridPlanner, SolvingAgainIsSolvingAfresh) {
+  planning::GridPlanner p(square(12));
+  p.setTarget(p.grid().index(6, 6));
+  p.solve();
+  std::vector<double> before;
+  for (int c = 0; c < 144; ++c) before.push_back(p.value(c));
+  ASSERT_TRUE(p.reachable(0));
+  // A box round the top-left 3 x 3 cells, shut both ways, and a wall beside the target.
+  for (int k = 0; k < 3; ++k) {
+    wallLeftOf(p, 3, k);
+    wallAbove(p, k, 3);
+  }
+  for (int j = 2; j < 10; ++j) wallLeftOf(p, 7, j);
+  const int sweeps = p.solve();
+
+  planning::GridPlanner fresh(square(12));
+  fresh.setTarget(p.grid().index(6, 6));
+  for (const auto& [cell, action] : p.blockedTransitions()) fresh.block(cell, action);
+  EXPECT_EQ(fresh.solve(), sweeps);
+  int moved = 0;
+  for (int c = 0; c < 144; ++c) {
+    EXPECT_DOUBLE_EQ(p.value(c), fresh.value(c)) << "cell " << c;
+    EXPECT_EQ(p.reachable(c), fresh.reachable(c)) << "cell " << c;
+    if (p.value(c) != before[static_cast<std::size_t>(c)]) ++moved;
+  }
+  EXPECT_FALSE(p.reachable(0));  // inside the box now
+  EXPECT_GT(moved, 20) << "the blocks changed too little for this to test anything";
+
+  // And a new target: nothing of the old one stays.
+  p.setTarget(p.grid().index(11, 0));
+  p.solve();
+  planning::GridPlanner other(square(12));
+  other.setTarget(p.grid().index(11, 0));
+  for (const auto& [cell, action] : p.blockedTransitions()) other.block(cell, action);
+  other.solve();
+  for (int c = 0; c < 144; ++c) {
+    EXPECT_DOUBLE_EQ(p.value(c), other.value(c)) << "cell " << c;
+    EXPECT_EQ(p.reachable(c), other.reachable(c)) << "cell " << c;
+  }
+}
+
+TEST(GridPlanner, TooFewSweepsIsAnErrorNotAnAnswer) {
+  planning::ValueIterationConfig config;
+  config.max_iterations = 1;
+  planning::GridPlanner p(fiveByFive(), config);
+  p.setTarget(12);
+  EXPECT_THROW(p.solve(), std::runtime_error);  // the first sweep moves every value: nothing confirmed yet
+  config.max_iterations = 2;
+  planning::GridPlanner q(fiveByFive(), config);
+  q.setTarget(12);
+  EXPECT_EQ(q.solve(), 2);
+  // No cell can reach an enclosed target: they all start at their fixed point, and one sweep confirms it.
+  p.block(7, Action::kDown);
+  p.block(17, Action::kUp);
+  p.block(11, Action::kRight);
+  p.block(13, Action::kLeft);
+  EXPECT_EQ(p.solve(), 1);
+  EXPECT_NEAR(p.value(0), -1.0 / (1.0 - 0.9), 1e-9);
+}
+
+TEST(GridPlanner, TheLargestGridSolvesInTwoSweeps) {
+  planning::GridPlanner p(square(1024));
+  p.setTarget(0);
+  EXPECT_EQ(p.solve(), 2);
+  EXPECT_NEAR(p.value(p.grid().index(1023, 1023)), valueAt(2046), 1e-9);
+  EXPECT_NEAR(p.value(p.grid().index(3, 5)), valueAt(8), 1e-9);
+  planning::ImageGrid g = square(1025);
+  g.m2 = 1024;
+  try {
+    planning::GridPlanner too_wide(g);
+    FAIL() << "no exception";
+  } catch (const planning::ConfigError& e) {
+    EXPECT_EQ(e.parameter(), "planning.grid.m1");
+  }
 }

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,8 +15,8 @@ namespace planning {
 /// Cell (i, j) spans x in [x_min + i w, x_min + (i + 1) w), y likewise, w = (x_max - x_min) / m1; index i + m1 j.
 struct ImageGrid {
   double x_min = 0, x_max = 640, y_min = 0, y_max = 480;  ///< [px], x_min < x_max, y_min < y_max, finite
-  int m1 = 10;  ///< columns (along x), in [2, 1000]
-  int m2 = 10;  ///< rows (along y), in [2, 1000]
+  int m1 = 10;  ///< columns (along x), in [2, 1024]
+  int m2 = 10;  ///< rows (along y), in [2, 1024]
 
   /// Throws ConfigError naming the first field out of range ("planning.grid.<field>").
   void validate() const;
@@ -72,8 +73,15 @@ class GridPlanner {
   /// The blocked transitions, as (cell, action) pairs in cell order.
   std::vector<std::pair<int, Action>> blockedTransitions() const;
 
-  /// Value iteration to convergence from V = 0. @return the sweeps it took. @throws std::logic_error without a
-  /// target; std::runtime_error when it does not converge within max_iterations (it always does for gamma < 1).
+  /// Value iteration to convergence, in place (Gauss-Seidel): \f[ V(s) \leftarrow \max_a [R(s) + \gamma V(s'_a)] \f]
+  /// for every cell but the target, until a sweep changes no value by more than the tolerance. It starts from
+  /// V = -1 / (1 - gamma), the value of staying for ever, which is below V* everywhere, and the first sweep takes the
+  /// cells in breadth-first order back from the target over the transitions unblocked now (the cells that cannot
+  /// reach it last): every cell then follows a neighbour already exact, so that sweep is exact, whatever is blocked,
+  /// and the next (red-black order) confirms it. Redoes all its work on every call.
+  /// @return the sweeps it took: 2 (1 when no cell can reach the target), more only for a tolerance below the
+  /// rounding of -1 / (1 - gamma). @throws std::logic_error without a target; std::runtime_error when it does not
+  /// converge within max_iterations.
   int solve();
   double value(int cell) const { return value_.at(static_cast<std::size_t>(cell)); }
   /// Q(s, a) = R(s) + gamma V(s'), with Q = 0 at the target (Eq. 8).
@@ -96,8 +104,12 @@ class GridPlanner {
   std::optional<int> target_;
   std::vector<std::array<bool, kActionCount>> blocked_;
   std::size_t blocked_count_ = 0;
+  /// Bit a set where action a moves to the neighbour (inside the grid, not blocked): blocked_ and the border in the
+  /// one byte the sweeps read.
+  std::vector<std::uint8_t> moves_;
   std::vector<double> value_;
-  std::vector<bool> reachable_;  ///< by a breadth-first search back from the target, in solve()
+  std::vector<std::uint8_t> reachable_;  ///< by a breadth-first search back from the target, in solve()
+  std::vector<int> order_;  ///< solve()'s breadth-first queue, the first sweep's order; kept to reuse its memory
 };
 
 }  // namespace planning
