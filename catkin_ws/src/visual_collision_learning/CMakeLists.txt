@@ -60,7 +60,7 @@ set(VCL_sim_LINKS common ${OpenCV_LIBS} ${BULLET_LIBRARIES} ${OSMESA_LIBRARIES})
 set(VCL_vision_LINKS common ${OpenCV_LIBS})
 set(VCL_jacobian_LINKS common ${VISP_LIBRARIES})
 set(VCL_collision_LINKS vision jacobian)
-set(VCL_planning_LINKS jacobian)
+set(VCL_planning_LINKS jacobian ${OpenCV_LIBS})  # OpenCV: the debug image
 set(VCL_experiment_LINKS jacobian vision sim)  # sim: kinematics to lay out obstacles; never a learner
 set(VCL_evaluation_LINKS sim jacobian vision)
 set(VCL_CORE_LIBRARIES)

@@ -3,6 +3,7 @@
 #include "visual_collision_learning/planning/config_error.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace visual_collision_learning {
@@ -19,7 +20,8 @@ void ReachConfig::validate() const {
 
 ReachResult reach(GridPlanner& planner, const jacobian::JacobianGrid& jacobians, ReachArm& arm,
                   const ReachObservation& start, const Eigen::Vector2d& target_px, const ReachConfig& config,
-                  const std::function<void(const ReachFeedback&)>& feedback) {
+                  const std::function<void(const ReachFeedback&)>& feedback,
+                  const std::function<bool()>& cancelled) {
   config.validate();
   ReachResult r;
   const ImageGrid& grid = planner.grid();
@@ -48,17 +50,23 @@ ReachResult reach(GridPlanner& planner, const jacobian::JacobianGrid& jacobians,
       return r;
     }
     if (feedback) feedback({r.steps, now.body_px, planner.value(*cell)});
+    if (cancelled && cancelled()) {
+      r.reason = "preempted after " + std::to_string(r.steps) + " steps";
+      return r;
+    }
     if (r.steps >= config.max_steps) {
       r.reason = "not reached within " + std::to_string(config.max_steps) + " steps";
       return r;
     }
-    // In the target's cell the last step goes to the target itself.
+    // The step goes to the next cell's centre, or to the target itself in or into the target's cell: aiming at
+    // the centre there would cost one more step for nothing.
     std::optional<Action> action = planner.greedy(*cell);
     if (!action && *cell != *goal) {
       r.reason = "the target cannot be reached: every way there is blocked";
       return r;
     }
-    const Eigen::Vector2d to = action ? grid.centre(*neighbour(grid, *cell, *action)) : target_px;
+    const std::optional<int> next_cell = action ? neighbour(grid, *cell, *action) : std::nullopt;
+    const Eigen::Vector2d to = next_cell && *next_cell != *goal ? grid.centre(*next_cell) : target_px;
     const ControlStep step = controlStep(jacobians, now.q, now.body_px, to, config.controller);
     if (!step.ok) {
       r.reason = step.reason;
@@ -84,6 +92,12 @@ ReachResult reach(GridPlanner& planner, const jacobian::JacobianGrid& jacobians,
     now = next;
     r.path.push_back(now.body_px);
   }
+}
+
+std::optional<int> freeGridSteps(const ImageGrid& grid, const Eigen::Vector2d& from_px, const Eigen::Vector2d& to_px) {
+  const std::optional<int> a = grid.cellOf(from_px), b = grid.cellOf(to_px);
+  if (!a || !b) return std::nullopt;
+  return std::abs(*a % grid.m1 - *b % grid.m1) + std::abs(*a / grid.m1 - *b / grid.m1);
 }
 
 }  // namespace planning

@@ -134,3 +134,23 @@ TEST(ReachLoop, BadGoalsAndMissingPiecesEndWithAReason) {
   few.max_steps = 0;
   EXPECT_THROW(planning::reach(planner, uniformJacobian(), arm, arm.now(), {90, 90}, few), planning::ConfigError);
 }
+
+TEST(ReachLoop, APreemptEndsTheGoalBeforeTheNextCommand) {
+  planning::GridPlanner planner(fiveByFive());
+  FakeArm arm({10, 10}, noWall);
+  int asked = 0;
+  const planning::ReachResult r = planning::reach(planner, uniformJacobian(), arm, arm.now(), {90, 90}, {}, {},
+                                                  [&] { return ++asked > 3; });
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.steps, 3);
+  EXPECT_EQ(arm.commands, 3);
+  EXPECT_NE(r.reason.find("preempted"), std::string::npos) << r.reason;
+}
+
+TEST(ReachLoop, TheShortestGridPathIsTheManhattanDistanceInCells) {
+  const planning::ImageGrid g = fiveByFive();
+  EXPECT_EQ(planning::freeGridSteps(g, {10, 10}, {90, 10}), 4);
+  EXPECT_EQ(planning::freeGridSteps(g, {10, 10}, {90, 90}), 8);
+  EXPECT_EQ(planning::freeGridSteps(g, {55, 45}, {50, 50}), 0);
+  EXPECT_FALSE(planning::freeGridSteps(g, {10, 10}, {150, 10}));
+}

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,12 +60,18 @@ struct ReachResult {
 /// command the observation gives the new state. When a command leaves the body in its cell and the observation
 /// says blocked, that (cell, action) is switched to the static model and value iteration runs again, so the plan
 /// goes around. Ends with success within goal_threshold_px of the target, or with a reason: the target or the body
-/// outside the grid, no body, an unreachable target, no valid Jacobian, max_steps, or the arm's own error.
+/// outside the grid, no body, an unreachable target, no valid Jacobian, max_steps, the arm's own error, or
+/// `cancelled` returning true before a command (an action's preempt).
 /// `planner` keeps what was learnt (its blocked transitions) for the next goal.
 /// @throws ConfigError when `config` is out of range.
 ReachResult reach(GridPlanner& planner, const jacobian::JacobianGrid& jacobians, ReachArm& arm,
                   const ReachObservation& start, const Eigen::Vector2d& target_px, const ReachConfig& config,
-                  const std::function<void(const ReachFeedback&)>& feedback = {});
+                  const std::function<void(const ReachFeedback&)>& feedback = {},
+                  const std::function<bool()>& cancelled = {});
+
+/// Steps along the grid from the cell of `from_px` to that of `to_px` in the free grid (the Manhattan distance in
+/// cells): the shortest path a goal can take, for its path ratio. std::nullopt when either is outside the grid.
+std::optional<int> freeGridSteps(const ImageGrid& grid, const Eigen::Vector2d& from_px, const Eigen::Vector2d& to_px);
 
 }  // namespace planning
 }  // namespace visual_collision_learning
