@@ -7,7 +7,7 @@ endif()
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  cv_bridge geometry_msgs image_transport message_generation nodelet pluginlib roscpp sensor_msgs std_msgs std_srvs tf2
+  actionlib actionlib_msgs cv_bridge geometry_msgs image_transport message_generation nodelet pluginlib roscpp sensor_msgs std_msgs std_srvs tf2
   tf2_msgs tf2_ros visualization_msgs)
 
 find_package(Eigen3 REQUIRED)
@@ -28,6 +28,7 @@ add_message_files(FILES
   FeatureFrame.msg
   FeatureMatches.msg
   GroundTruthState.msg
+  ImagePath.msg
   JacobianGrid.msg
   JacobianPrediction.msg
   Keypoint.msg
@@ -36,13 +37,14 @@ add_message_files(FILES
   StepResult.msg
 )
 add_service_files(FILES SetObstacles.srv)
-generate_messages(DEPENDENCIES geometry_msgs std_msgs)
+add_action_files(FILES Reach.action)
+generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_common ${PROJECT_NAME}_sim ${PROJECT_NAME}_vision ${PROJECT_NAME}_jacobian
   CATKIN_DEPENDS
-    cv_bridge geometry_msgs image_transport message_runtime nodelet pluginlib roscpp sensor_msgs std_msgs std_srvs tf2
+    actionlib actionlib_msgs cv_bridge geometry_msgs image_transport message_runtime nodelet pluginlib roscpp sensor_msgs std_msgs std_srvs tf2
     tf2_msgs tf2_ros visualization_msgs
   DEPENDS OpenCV
 )
@@ -95,9 +97,12 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/feature_conversions.cpp
   src/nodelets/feature_extractor_nodelet.cpp
   src/nodelets/jacobian_conversions.cpp
+  src/nodelets/grid_planner_nodelet.cpp
   src/nodelets/jacobian_estimator_nodelet.cpp
   src/nodelets/param_reader.cpp
   src/nodelets/ros_experiment_ports.cpp
+  src/nodelets/planner_conversions.cpp
+  src/nodelets/reach_recorder.cpp
   src/nodelets/scene_params.cpp
   src/nodelets/sim_conversions.cpp
   src/nodelets/simulator_nodelet.cpp
@@ -119,6 +124,7 @@ catkin_install_python(PROGRAMS
   scripts/make_report.py
   scripts/sim_sweep.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  scripts/reach.py
 
 # --- Tests -------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)

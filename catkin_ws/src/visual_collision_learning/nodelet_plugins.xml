@@ -44,4 +44,10 @@
     <description>Switched state-transition models (Jacobian, static) over the body's motion; memorises the
       features that emerge when the static model takes over and recognises them in every image (paper Sec. 3.3).</description>
   </class>
+  <class name="visual_collision_learning/GridPlanner"
+         type="visual_collision_learning::GridPlannerNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>The actionlib server reach: value iteration on an image grid, dq = J(q)^+ dx with the learnt
+      Jacobian grid, blocked transitions switched to the static model and planned around (paper Sec. 3.4).</description>
+  </class>
 </library>

@@ -147,3 +147,26 @@ evaluator:
                               # guided_radius_px: nothing ties the two)
   match_tolerances_px: [1.0, 2.0, 3.0]   # Table 2 again at each (sift_matching.at_px), each in (0, 50) px
   contact_distance: 0.01      # [m] an image shows a collision when the arm is this close to an obstacle
+
+grid_planner:                 # paper Sec. 3.4: value iteration on an image grid, the reach action
+  grid:
+    m1: 10                    # columns (along x) and rows of the image grid
+    m2: 10
+    extent: []                # [x_min, x_max, y_min, y_max] px; []: the extent of the body positions seen while learning
+    margin_px: 0.0            # widens that extent on every side [px]
+    min_positions: 20         # body positions seen before a grid over them is made
+    learn_phase: jacobian_learning  # the grid is made (and saved) when this phase ends; "": at the first goal
+  value_iteration:
+    gamma: 0.9
+    tolerance: 1.0e-9
+    max_iterations: 100000
+  reach:
+    goal_threshold_px: 0.0    # reached within this of the target [px]; 0: half the smaller cell side
+    max_steps: 200            # a goal's default (its max_steps: 0)
+  controller:
+    damping: 5.0              # of J's inverse [px/rad]
+    max_joint_step: 0.19      # a larger step is scaled down to this on its largest joint [rad]: one cell per command
+                              # mostly, yet under the learners' 0.2 (larger is repositioning, never assessed)
+  step_timeout: 10.0          # wait for arm/step and body/tracked of a command [s]
+  collision_timeout: 2.0      # wait for collision_state [s]; with no collision learner, vision alone says blocked
+  still_px: 1.5               # vision alone: a command that moved the body less than this was blocked [px]

@@ -1,6 +1,6 @@
 <launch>
   <!-- The whole experiment in one nodelet manager: simulator, SIFT, body detector and tracker, Jacobian estimator,
-       collision learner, driver, evaluator.
+       collision learner, grid planner (the reach action), driver, evaluator.
        make demo runs this headless with the default scene. -->
   <arg name="scene" default="$(find visual_collision_learning)/config/scenes/default.yaml"/>
   <arg name="config" default="$(find visual_collision_learning)/config/experiment.yaml"/>
@@ -48,6 +48,10 @@
     <param name="body_source" value="$(arg body)"/>
     <param name="noise_store_path" value="$(arg results_dir)/models/noise_features.yml"/>
     <param name="memory_path" value="$(arg results_dir)/models/collision_features.yml"/>
+  </node>
+  <node pkg="nodelet" type="nodelet" name="grid_planner"
+        args="load visual_collision_learning/GridPlanner $(arg manager) --no-bond" output="screen">
+    <param name="model_path" value="$(arg results_dir)/models/planner.yml"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="evaluator"
         args="load visual_collision_learning/Evaluator $(arg manager) --no-bond" output="screen">

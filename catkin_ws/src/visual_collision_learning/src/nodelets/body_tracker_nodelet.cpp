@@ -157,7 +157,16 @@ void BodyTrackerNodelet::buildModel() {
 }
 
 void BodyTrackerNodelet::track() {
-  for (const auto& d : pairer_->takeDropped()) NODELET_DEBUG("step %u not paired: %s", d.step.id, d.reason.c_str());
+  // Every command gets an answer: one that could not be paired is not found, with the reason (a waiter moves on).
+  for (const auto& d : pairer_->takeDropped()) {
+    if (!tracker_ && model_error_.empty()) continue;
+    BodyObservationPtr msg = boost::make_shared<BodyObservation>();
+    msg->header.stamp.fromNSec(static_cast<std::uint64_t>(d.step.stamp_ns));
+    msg->id = d.step.id;
+    toMessage(vision::TrackedBody{}, 0.0, *msg);
+    msg->reason = "not paired with its frames: " + d.reason;
+    tracked_pub_.publish(BodyObservationConstPtr(msg));
+  }
   for (const auto& pair : pairer_->takePairs()) {
     if (!tracker_ && model_error_.empty()) continue;  // nothing to track with yet
     const auto start = std::chrono::steady_clock::now();
