@@ -103,6 +103,8 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/ros_experiment_ports.cpp
   src/nodelets/planner_conversions.cpp
   src/nodelets/reach_recorder.cpp
+  src/nodelets/ros_experiment_ports.cpp
+  src/nodelets/ros_reach_port.cpp
   src/nodelets/scene_params.cpp
   src/nodelets/sim_conversions.cpp
   src/nodelets/simulator_nodelet.cpp

@@ -32,6 +32,39 @@ experiment_driver:
     test_approaches: 21       # approaches that end in contact (Table 1 had 21 collision images)
     near: [0.07, 0.26]        # the other test postures: 4..15 deg back in q2 from the touch posture [rad]
     timeout: 10.0             # wait for collision_state [s]
+  reaching:                   # paper Sec. 3.4, 4.4, Fig. 9: the planner's reach action, obstacle-free; the demo first
+    # The demo (the planner and the evaluator take a phase's first goal as its demo). Postures as fractions of each
+    # joint's range: start (40, 85) deg, just backed off from place B's touch posture (42.5, 95) deg; target (5, 135)
+    # deg, arm folded. Chosen with avoidance in mind (the same postures there): with the box at place B in the
+    # default scene their straight joint path runs through the box for 0.28 of its 1.07 rad, both stay >= 3.5 cm
+    # clear of it, and the target stays reachable round it (the free side, q1 < ~12 deg); in the image a body point
+    # on link 2 going straight down meets the box on its left, so the planner has to go round on the right.
+    demo_start: [0.8, 0.35]
+    demo_target: [0.1, 0.85]
+    trials: 30                # seeded random trials after the demo
+    margin: 0.1               # trial postures keep 10 % of each joint's range from its limits: inside the planner's grid
+    min_separation: 0.35      # a trial's start and target at least 20 deg apart (joint-space norm) [rad]
+    max_steps: 0              # commands per goal at most; 0: the planner's default (its reach/max_steps)
+    goal_timeout: 600.0       # wait for one goal's end [s]: max_steps commands, each imaged and tracked
+    body_timeout: 10.0        # wait for the tracked body at a target posture [s]
+  avoidance:                  # paper Sec. 4.4, Fig. 10: the same, around a box beside link 2
+    demo_start: [0.8, 0.35]   # reaching's demo postures, so that Figures 9 and 10 compare (see reaching above)
+    demo_target: [0.1, 0.85]
+    trials: 30                # seeded random trials whose straight joint path crosses the box
+    margin: 0.1               # as reaching's
+    min_separation: 0.35      # [rad], as reaching's
+    max_steps: 0              # 0: the planner's default
+    goal_timeout: 600.0       # [s]
+    body_timeout: 10.0        # [s]
+    box_size: [0.08, 0.08, 0.15]   # [m]; this and the next three are collision_learning's place B
+    place: [0.85, 0.45]       # the posture at which link 2 touches the box, fractions of each joint's range
+    along: 0.7                # the box stands at 70 % of link 2's length
+    gap: 0.005                # [m] between link 2 and the box at the touch posture
+    clearance: 0.01           # a trial's start and target at least this far from the box [m]
+    path_clearance: 0.002     # the way round: joint-grid cells at least this far from the box are free [m]
+    line_step: 0.01           # the straight joint path is checked for the box every 0.01 rad (0.6 deg)
+    min_crossing: 0.1         # and runs through it for 0.1 rad (5.7 deg) at least: a graze is nothing to go round
+    grid_step: 0.02           # the way round is searched on a joint grid of 0.02 rad (1.1 deg)
 
 jacobian_estimator:
   grid:                       # n1 x n2 nodes over the arm's joint range (the scene's arm/q_min, q_max; on a

@@ -2,9 +2,11 @@
 #include "visual_collision_learning/experiment/phase.h"
 
 #include "visual_collision_learning/common/config_error.h"
+#include "visual_collision_learning/experiment/phases/avoidance_phase.h"
 #include "visual_collision_learning/experiment/phases/body_acquisition_phase.h"
 #include "visual_collision_learning/experiment/phases/collision_learning_phase.h"
 #include "visual_collision_learning/experiment/phases/jacobian_learning_phase.h"
+#include "visual_collision_learning/experiment/phases/reaching_phase.h"
 
 #include <algorithm>
 #include <sstream>
@@ -20,6 +22,10 @@ const std::vector<PhaseInfo>& phaseRegistry() {
        &makeJacobianLearningPhase},
       {"collision_learning", "what a collision looks like: switched models, memorised features (paper Sec. 3.3, 4.3)",
        &makeCollisionLearningPhase},
+      {"reaching", "how to move: value iteration on the image grid, dq = J^-1 dx (paper Sec. 3.4, 4.4, Fig. 9)",
+       &makeReachingPhase},
+      {"avoidance", "around a box: blocked transitions learnt on contact, planned around (paper Sec. 4.4, Fig. 10)",
+       &makeAvoidancePhase},
   };
   return registry;
 }

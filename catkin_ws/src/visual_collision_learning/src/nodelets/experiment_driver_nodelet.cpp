@@ -4,6 +4,7 @@
 #include "body_tracking_conversions.h"
 #include "param_reader.h"
 #include "ros_experiment_ports.h"
+#include "ros_reach_port.h"
 #include "scene_params.h"
 
 #include "visual_collision_learning/MotorCommand.h"
@@ -70,6 +71,7 @@ class ExperimentDriverNodelet : public nodelet::Nodelet {
   std::unique_ptr<RosPerceptionPort> perception_;
   std::unique_ptr<RosScenePort> scene_;
   std::unique_ptr<RosProgressPort> progress_;
+  std::unique_ptr<RosReachPort> reach_;
 
   // Processing state
   std::vector<experiment::PlannedPhase> phases_;
@@ -122,6 +124,7 @@ void ExperimentDriverNodelet::onInit() {
   perception_ = std::make_unique<RosPerceptionPort>(nh, tracked_topic, stop_);
   scene_ = std::make_unique<RosScenePort>(nh, scene);
   progress_ = std::make_unique<RosProgressPort>(nh, "ros.visual_collision_learning." + getName(), names, seed_, *arm_);
+  reach_ = std::make_unique<RosReachPort>(nh, stop_);
   thread_ = std::thread(&ExperimentDriverNodelet::run, this);
 }
 
@@ -142,7 +145,7 @@ void ExperimentDriverNodelet::run() {
   try {
     warmUp();
     experiment::ScenePort* scene = scene_->available() ? scene_.get() : nullptr;
-    experiment::PhaseContext context{*arm_, *perception_, scene, *progress_, seed_};
+    experiment::PhaseContext context{*arm_, *perception_, scene, *progress_, seed_, reach_.get()};
     experiment::runPhases(phases_, context);
     progress_->finish(false);
     NODELET_INFO("experiment done: %zu phase(s)", phases_.size());

@@ -96,3 +96,61 @@ class RecordingProgress : public ProgressPort {
 }  // namespace testing
 }  // namespace experiment
 }  // namespace visual_collision_learning
+
+// For the reaching and avoidance phases.
+namespace visual_collision_learning {
+namespace experiment {
+namespace testing {
+
+/// FakePerception whose tracked body stands at px = kPxPerRad * q, q the arm's posture after the command: a
+/// goal's target pixel then says at which posture it was observed.
+class PostureTrackingPerception : public FakePerception {
+ public:
+  static constexpr double kPxPerRad = 100.0;
+  explicit PostureTrackingPerception(const FakeArm& arm) : arm_(arm) {}
+  std::optional<BodySighting> trackedBody(std::uint32_t id, double timeout_s) override {
+    std::optional<BodySighting> b = body(id, timeout_s);
+    if (b) b->position = kPxPerRad * arm_.steps.at(id - 1).q_after;
+    return b;
+  }
+
+ private:
+  const FakeArm& arm_;
+};
+
+/// Answers the k-th goal with outcomes[k] (success in 3 steps once they run out) and records it, with the arm's
+/// posture and the obstacles in place when it came; throws PortError while !answering, as when no planner runs.
+class FakeReach : public ReachPort {
+ public:
+  struct Goal {
+    Eigen::Vector2d target_px;
+    std::uint32_t max_steps;
+    double timeout_s;
+    Eigen::Vector2d q;                         ///< the arm's posture [rad]
+    std::vector<ObstaclePlacement> obstacles;  ///< the scene's last setObstacles
+  };
+  FakeReach(const FakeArm& arm, const FakeScene& scene) : arm_(arm), scene_(scene) {}
+  ReachOutcome reach(const Eigen::Vector2d& target_px, std::uint32_t max_steps, double timeout_s) override {
+    if (!answering) throw PortError("no reach action server within " + std::to_string(timeout_s) + " s");
+    const Eigen::Vector2d q = arm_.steps.empty() ? Eigen::Vector2d::Zero() : arm_.steps.back().q_after;
+    goals.push_back({target_px, max_steps, timeout_s, q,
+                     scene_.calls.empty() ? std::vector<ObstaclePlacement>{} : scene_.calls.back()});
+    if (goals.size() <= outcomes.size()) return outcomes[goals.size() - 1];
+    ReachOutcome ok;
+    ok.success = true;
+    ok.steps = 3;
+    ok.shortest_steps = 2;
+    return ok;
+  }
+  std::vector<Goal> goals;
+  std::vector<ReachOutcome> outcomes;
+  bool answering = true;
+
+ private:
+  const FakeArm& arm_;
+  const FakeScene& scene_;
+};
+
+}  // namespace testing
+}  // namespace experiment
+}  // namespace visual_collision_learning

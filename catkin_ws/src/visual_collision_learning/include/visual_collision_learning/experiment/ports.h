@@ -123,13 +123,33 @@ class ProgressPort {
   virtual void warn(const std::string& line) = 0;
 };
 
-/// Everything a phase may use. `scene` is nullptr on a real arm.
+/// One goal of the planner's `reach` action, as it ended.
+struct ReachOutcome {
+  bool success = false;
+  std::uint32_t steps = 0;                 ///< commands sent
+  std::vector<Eigen::Vector2d> path;       ///< body positions, the start first [px]
+  std::uint32_t blocked = 0;               ///< commands after which the static model was responsible
+  std::string reason;                      ///< why not, on failure
+  std::uint32_t shortest_steps = 0;        ///< grid steps from the start's cell to the target's, free grid
+};
+
+/// The planner (GridPlanner, `reach`): brings the tracked body to a pixel of the left image.
+class ReachPort {
+ public:
+  virtual ~ReachPort() = default;
+  /// Sends the goal and waits for its end; a failure of the goal is an outcome, not an exception.
+  /// @throws PortError when no planner answers within timeout_s [s], or on shutdown.
+  virtual ReachOutcome reach(const Eigen::Vector2d& target_px, std::uint32_t max_steps, double timeout_s) = 0;
+};
+
+/// Everything a phase may use. `scene` is nullptr on a real arm; `reach` when no planner runs.
 struct PhaseContext {
   ArmPort& arm;
   PerceptionPort& perception;
   ScenePort* scene;
   ProgressPort& progress;
   std::uint32_t seed;
+  ReachPort* reach = nullptr;
 };
 
 }  // namespace experiment
