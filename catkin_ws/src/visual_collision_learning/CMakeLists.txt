@@ -92,6 +92,7 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/collision_conversions.cpp
   src/nodelets/collision_learner_nodelet.cpp
   src/nodelets/collision_params.cpp
+  src/nodelets/evaluator_conversions.cpp
   src/nodelets/evaluator_nodelet.cpp
   src/nodelets/experiment_driver_nodelet.cpp
   src/nodelets/feature_conversions.cpp

@@ -8,7 +8,9 @@ Two ways to run it:
   - by hand, no ROS master needed, on a finished run:
       make_report.py --results-dir DIR [--compare DIR[,DIR]]
 Each compare dir (its metrics.json) adds a column "σ = <its camera_noise_stddev>" beside ours to the body
-tracking, Jacobian and Table 2 rows; a missing or unfinished one is said in the report.
+tracking, Jacobian, Table 2 and reaching/avoidance rows; a missing or unfinished one is said in the report.
+figures/reaching.png and figures/avoidance.png are drawn over figures/{reaching,avoidance}_camera.png, the left
+camera image the evaluator saves at each phase's demo (a blank image when it is missing).
 """
 import argparse
 import glob
@@ -21,6 +23,7 @@ import matplotlib
 matplotlib.use('Agg')
 import matplotlib.lines  # noqa: E402
 import matplotlib.patches  # noqa: E402
+import matplotlib.patheffects  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -511,6 +514,239 @@ def jacobian_figure(m, path):
     return True
 
 
+# Reaching and obstacle avoidance (Sec. 4.4): the paper shows one demo each (Figures 9, 10) and gives no rate.
+REACH_PHASES = [('reaching', 'reaching', 'Fig. 9'), ('avoidance', 'obstacle avoidance', 'Fig. 10')]
+REACH_TARGETS = {'reaching_success_rate': 0.95, 'reaching_path_ratio': 1.2, 'avoidance_success_rate': 0.90,
+                 'avoidance_mean_contacts': 1.0}
+STRETCH_NOT_MET = 'stretch: not yet'
+
+
+def reach_goals(block):
+    """The goals of a reaching/avoidance block that are objects, the demo first; [] when there are none."""
+    goals = get(block, 'goals')
+    return [g for g in goals if isinstance(g, dict)] if isinstance(goals, list) else []
+
+
+def points_px(rows):
+    """[[x, y], ...] -> Nx2 float array, NaN where a point is null or malformed (a line breaks there)."""
+    out = []
+    for row in rows if isinstance(rows, list) else []:
+        ok = isinstance(row, list) and len(row) == 2 and all(isinstance(v, (int, float)) for v in row)
+        out.append(row if ok else [np.nan, np.nan])
+    return np.array(out, dtype=float).reshape(-1, 2)
+
+
+def reach_rate_text(b):
+    if not b.get('trials'):
+        return 'no trials'
+    return '%s (%d / %d)' % (pct(b.get('success_rate')), b.get('successes') or 0, b['trials'])
+
+
+def reach_contacts_text(b):
+    if not b.get('trials') or b.get('mean_contacts') is None:
+        return '—'
+    return '%.2f (%d in %d trials)' % (b['mean_contacts'], b.get('contacts') or 0, b['trials'])
+
+
+def without_contact_text(b):
+    if not b.get('trials') or b.get('trials_without_contact') is None:  # none, or a block from before the key
+        return '—'
+    return '%d / %d' % (b['trials_without_contact'], b['trials'])
+
+
+def without_contact_fraction(b):
+    trials, without = b.get('trials') or 0, b.get('trials_without_contact')
+    return None if trials <= 0 or without is None else without / trials
+
+
+def reach_verdict(value, limit, kind):
+    if kind == 'stretch':
+        return 'not measured' if value is None else ('met' if value >= limit else STRETCH_NOT_MET)
+    return verdict(value, limit, at_least=kind == 'at_least')
+
+
+def reach_table(m, compares=()):
+    """Our trials' rates beside the paper's single demo per phase, with each compare run's."""
+    runs = [(ours_label(m), m)] + list(compares)
+    rows = ['| reaching and obstacle avoidance (Sec. 4.4) | paper | target | ' +
+            ' | '.join(label for label, _ in runs) + ' | target met? |', '|' + '---|' * (4 + len(runs))]
+    spec = [
+        ('reaching', 'reaching: success rate (trials)', '1/1 (Fig. 9)', '≥ %s' % limit_pct(REACH_TARGETS['reaching_success_rate']),
+         reach_rate_text,
+         lambda b: b.get('success_rate'), REACH_TARGETS['reaching_success_rate'], 'at_least'),
+        ('reaching', 'reaching: mean steps (successful trials)', '—', '—', lambda b: num(b.get('mean_steps')),
+         None, None, None),
+        ('reaching', 'reaching: mean path ratio, steps / shortest grid path (successful trials)', '—',
+         '≤ %g' % REACH_TARGETS['reaching_path_ratio'],
+         lambda b: num(b.get('mean_path_ratio'), '%.2f'), lambda b: b.get('mean_path_ratio'),
+         REACH_TARGETS['reaching_path_ratio'], 'at_most'),
+        ('avoidance', 'avoidance: success rate (trials)', '1/1 (Fig. 10)', '≥ %s' % limit_pct(REACH_TARGETS['avoidance_success_rate']),
+         reach_rate_text,
+         lambda b: b.get('success_rate'), REACH_TARGETS['avoidance_success_rate'], 'at_least'),
+        ('avoidance', 'avoidance: contacts per trial (ground truth)', '—',
+         '≤ %g' % REACH_TARGETS['avoidance_mean_contacts'], reach_contacts_text,
+         lambda b: b.get('mean_contacts'), REACH_TARGETS['avoidance_mean_contacts'], 'at_most'),
+        ('avoidance', 'avoidance: trials without contact', '—', 'stretch: all (0 contacts)', without_contact_text,
+         without_contact_fraction, 1.0, 'stretch'),
+    ]
+    for phase, label, paper, target, text_of, value_of, limit, kind in spec:
+        cells = []
+        for i, (_, r) in enumerate(runs):
+            b = r.get(phase)
+            if not isinstance(b, dict):
+                cells.append('not measured')
+            elif limit is None or i == 0:
+                cells.append(text_of(b))
+            else:
+                value = value_of(b)
+                cells.append('not measured' if value is None else
+                             '%s (%s)' % (text_of(b), reach_verdict(value, limit, kind)))
+        ours = m.get(phase)
+        if limit is None:
+            met = NO_TARGET
+        else:
+            met = reach_verdict(value_of(ours) if isinstance(ours, dict) else None, limit, kind)
+        rows.append('| %s | %s | %s | %s | %s |' % (label, paper, target, ' | '.join(cells), met))
+    return rows
+
+
+def demo_line(name, figure, b):
+    """One sentence on a phase's demo (the paper's figure): did it reach, in how many steps, with how many contacts."""
+    d = b.get('demo')
+    if not isinstance(d, dict):
+        return '- Demo of %s (%s): not measured.' % (name, figure)
+    ratio = d.get('path_ratio')
+    how = ('reached the target' if d.get('success') else
+           '**failed** (%s)' % (d.get('reason') or 'no reason given'))
+    shortest = d.get('shortest_steps') or 0
+    return '- Demo of %s (%s): %s in %d steps, shortest %s%s; %d contacts; %d blocked (static model took over).' % (
+        name, figure, how, d.get('steps') or 0, shortest or 'unknown',
+        '' if ratio is None else ' (path ratio %.2f)' % ratio, d.get('contacts') or 0, d.get('blocked') or 0)
+
+
+def failures_line(name, b):
+    failures = b.get('failures') if isinstance(b.get('failures'), dict) else {}
+    text = '; '.join('%s: %d' % (reason, count) for reason, count in
+                     sorted(failures.items(), key=lambda kv: (-(kv[1] or 0), kv[0])))
+    return '- Trials of %s that failed, by reason: %s.' % (name, text or 'none')
+
+
+def reach_camera_image(figures, phase):
+    """(the left camera image the evaluator saved at the phase's demo, None) or (None, why there is none)."""
+    name = '%s_camera.png' % phase
+    path = os.path.join(figures, name)
+    if not os.path.isfile(path):
+        return None, 'no %s' % name
+    try:
+        return plt.imread(path), None
+    except (OSError, ValueError, SyntaxError) as e:
+        return None, '%s unreadable (%s)' % (name, e)
+
+
+def reach_figure(m, phase, name, figure, figures):
+    """figures/<phase>.png drawn like the paper's Figures 9/10 over the demo's camera image (a blank one the size
+    the points imply when it is missing): the demo's body positions green dots joined by a line, its start a square
+    and its target a black circled cross; each trial's path a thin line, blue when it reached and red when not,
+    and its target a small black x. Returns None when drawn, else why not."""
+    b = m.get(phase)
+    goals = reach_goals(b)
+    if not goals:
+        return 'no goals in metrics.json'
+    image, why_blank = reach_camera_image(figures, phase)
+    demo = goals[0] if goals[0].get('demo', True) else None
+    trials = [g for g in goals if g is not demo]
+    if image is None:
+        pts = np.vstack([points_px(g.get('path_px')) for g in goals] + [points_px([g.get('target_px')]) for g in goals])
+        pts = pts[np.isfinite(pts).all(axis=1)]
+        if not len(pts):
+            return 'no camera image and no finite point to draw'
+        w, h = (int(np.ceil(max(1.0, v) * 1.05)) for v in pts.max(axis=0))
+        image = np.ones((h, w, 3))
+        source = '%s: drawn on a blank %d x %d image' % (why_blank, w, h)
+    else:
+        h, w = image.shape[:2]
+        source = 'over the left camera image of the demo'
+    # A textured camera image swallows thin dark marks: a halo keeps the black ones and the demo's path readable.
+    halo = [matplotlib.patheffects.withStroke(linewidth=3, foreground='white')]
+    fig, ax = plt.subplots(figsize=(8, 8.0 * h / w + 1.0))
+    ax.imshow(image, cmap='gray' if image.ndim == 2 else None)
+    for g in trials:
+        colour = 'tab:blue' if g.get('success') else 'tab:red'
+        path = points_px(g.get('path_px'))
+        if len(path):
+            ax.plot(path[:, 0], path[:, 1], color=colour, linewidth=1.2, alpha=0.6, zorder=2)
+        target = points_px([g.get('target_px')])
+        ax.plot(target[:, 0], target[:, 1], linestyle='none', marker='x', markersize=4, color='black', zorder=3,
+                path_effects=halo)
+    if demo is not None:
+        path = points_px(demo.get('path_px'))
+        if len(path):
+            ax.plot(path[:, 0], path[:, 1], color='limegreen', linewidth=1.5, marker='o', markersize=3.5,
+                    markeredgecolor='darkgreen', markeredgewidth=0.5, zorder=4,
+                    path_effects=[matplotlib.patheffects.withStroke(linewidth=3, foreground='black')])
+            ax.plot(path[0, 0], path[0, 1], linestyle='none', marker='s', markersize=9, color='limegreen',
+                    markeredgecolor='black', zorder=5)
+        target = points_px([demo.get('target_px')])
+        ax.plot(target[:, 0], target[:, 1], linestyle='none', marker='o', markersize=13, markerfacecolor='none',
+                markeredgecolor='black', markeredgewidth=1.6, zorder=5, path_effects=halo)
+        ax.plot(target[:, 0], target[:, 1], linestyle='none', marker='x', markersize=9, color='black',
+                markeredgewidth=1.6, zorder=5, path_effects=halo)
+    ax.set_xlim(-0.5, w - 0.5)
+    ax.set_ylim(h - 0.5, -0.5)
+    ax.set_xlabel('u [px]', fontsize=8)
+    ax.set_ylabel('v [px]', fontsize=8)
+    ax.tick_params(labelsize=7)
+    handles = [matplotlib.lines.Line2D([], [], color='limegreen', marker='o', markersize=4,
+                                       markeredgecolor='darkgreen', label='demo: body positions'),
+               matplotlib.lines.Line2D([], [], linestyle='none', marker='s', markersize=7, color='limegreen',
+                                       markeredgecolor='black', label='demo: start'),
+               matplotlib.lines.Line2D([], [], linestyle='none', marker='$\\otimes$', markersize=10, color='black',
+                                       label='demo: target'),
+               matplotlib.lines.Line2D([], [], color='tab:blue', alpha=0.6, label='trial reached'),
+               matplotlib.lines.Line2D([], [], color='tab:red', alpha=0.6, label='trial failed'),
+               matplotlib.lines.Line2D([], [], linestyle='none', marker='x', markersize=5, color='black',
+                                       label='trial target')]
+    ax.legend(handles=handles, loc='upper center', bbox_to_anchor=(0.5, -0.09), ncol=3, fontsize=7, frameon=False)
+    d = b.get('demo') if isinstance(b.get('demo'), dict) else {}
+    title = '%s (paper %s): demo %s; %s' % (
+        name[0].upper() + name[1:], figure, 'reached' if d.get('success') else 'failed',
+        'trials %s' % reach_rate_text(b) if b.get('trials') else 'no trials')
+    if phase == 'avoidance':
+        title += ', %s contacts per trial' % num(b.get('mean_contacts'), '%.2f')
+    ax.set_title('%s\n(%s)' % (title, source), fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(figures, '%s.png' % phase), dpi=100)
+    plt.close(fig)
+    return None
+
+
+def reach_section(m, compares, figures):
+    """The reaching and avoidance table, a line per demo, the failures and figures/{reaching,avoidance}.png; [] for
+    a run without either block (one from before the planner)."""
+    if not any(isinstance(m.get(phase), dict) for phase, _, _ in REACH_PHASES):
+        return []
+    rows = ['## Reaching and obstacle avoidance (paper §4.4, Figures 9-10)', ''] + reach_table(m, compares) + ['']
+    rows.append('The paper shows one demo per phase; ours is that demo (the first goal of the phase) and then the '
+                'seeded trials, which the rates are over. Path ratio: the commands a goal took over the fewest grid '
+                'steps from its start\'s cell to its target\'s. Contacts: commands whose motion hit an obstacle (the '
+                'simulator\'s ground truth).')
+    rows.append('')
+    for phase, name, figure in REACH_PHASES:
+        b = m.get(phase)
+        if isinstance(b, dict):
+            rows += [demo_line(name, figure, b), failures_line(name, b)]
+    rows.append('')
+    for phase, name, figure in REACH_PHASES:
+        if not isinstance(m.get(phase), dict):
+            continue
+        why_not = reach_figure(m, phase, name, figure, figures)
+        if why_not:
+            rows += ['**%s (figures/%s.png)**: not drawn, %s.' % (name[0].upper() + name[1:], phase, why_not), '']
+        else:
+            rows += ['![%s: demo green, trials blue (reached) and red (failed)](figures/%s.png)' % (name, phase), '']
+    return rows
+
+
 def timing_table(m):
     t = m.get('timing', {})
     rows = ['| timing | value |', '|---|---|']
@@ -583,7 +819,8 @@ def write_report(results_dir, m, compares, notes, body_figures, collision_figure
     tracking = body_tracking_table(m, compares)
     figure = body_tracking_figure_lines(m, figures)
     for table in (body_table(m), matching_table(m, compares), tracking + [''] + figure if figure else tracking,
-                  jacobian_table(m, compares), collision_tables(m), timing_table(m)):
+                  jacobian_table(m, compares), collision_tables(m), reach_section(m, compares, figures),
+                  timing_table(m)):
         if table:
             lines += table + ['']
     if bar_figure(m, os.path.join(figures, 'paper_vs_ours.png')):

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <string>
 #include <utility>
 
@@ -114,6 +115,9 @@ Json ExperimentMetrics::toJson(const jacobian::JacobianGrid* grid, double wall_s
   if (grid && jacobian_.hasData()) root["jacobian"] = jacobian_.block(*grid, tracking_.meanPoint());
   if (collision_.hasData()) root["collision_detection"] = collision_.block(default_recognizer_);
   if (collision_moved_.hasData()) root["collision_detection_moved"] = collision_moved_.block(default_recognizer_);
+  for (const char* phase : {kReachingPhase, kAvoidancePhase}) {
+    if (reach_.hasGoals(phase)) root[phase] = reach_.block(phase);
+  }
   root["timing"] = timing_.block(wall_s);
   return root;
 }

@@ -23,6 +23,8 @@ void RunEvaluator::addTruth(std::int64_t stamp_ns, const FrameTruth& truth) {
     metrics_.addObstacleDistance(truth.id,
                                  *std::min_element(truth.obstacle_distances.begin(), truth.obstacle_distances.end()));
   }
+  // Id 0 is the simulator's first frame, before any command: no goal's.
+  if (truth.id != 0) metrics_.reach().addStepTruth(truth.id, truth.hit_obstacle);
   frames_.put<kTruth>(stamp_ns, truth);
 }
 void RunEvaluator::addKeypoints(std::int64_t stamp_ns, const std::vector<cv::Point2f>& keypoints) {

@@ -1,7 +1,9 @@
 // The only reader of ground_truth/: hands it and the observations as plain data to evaluation::RunEvaluator
 // (joins, metrics), publishes body verdicts, writes metrics.json when the driver is done.
+#include "evaluator_conversions.h"
 #include "jacobian_conversions.h"
 #include "param_reader.h"
+#include "reach_recorder.h"
 #include "scene_params.h"
 
 #include "visual_collision_learning/BodyObservation.h"
@@ -26,23 +28,10 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+
 #include <sys/stat.h>
 
 namespace visual_collision_learning {
-namespace {
-std::int64_t stampOf(const ros::Time& t) { return static_cast<std::int64_t>(t.toNSec()); }
-template <typename V>
-Eigen::Vector2d vec2(const V& v) { return v.size() == 2 ? Eigen::Vector2d(v[0], v[1]) : Eigen::Vector2d(NAN, NAN); }
-/// No copy: the cv::Mat shares the message's data, and the message lives as long as the result.
-evaluation::SharedImage sharedImage(const sensor_msgs::ImageConstPtr& m, const std::string& encoding) {
-  return {cv_bridge::toCvShare(m, encoding)->image, std::shared_ptr<const void>(m.get(), [m](const void*) {})};
-}
-
-evaluation::BodyInput bodyInput(const BodyObservation& m) {
-  return {stampOf(m.header.stamp), m.header.frame_id, m.id, m.matcher, m.found != 0, {m.position.x, m.position.y},
-          {m.displacement.x, m.displacement.y}, m.processing_ms};
-}
-}  // namespace
 
 class EvaluatorNodelet : public nodelet::Nodelet {
  private:
@@ -65,6 +54,7 @@ class EvaluatorNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   std::string results_dir_;
   std::unique_ptr<evaluation::RunEvaluator> evaluator_;
+  std::unique_ptr<ReachRecorder> reach_;  // the planner's goals and results: reaching, avoidance
   JacobianGridConstPtr grid_;  // the latest batch grid, evaluated at the end
   ros::WallTime start_;
   ros::WallTimer write_timer_;
@@ -88,16 +78,7 @@ void EvaluatorNodelet::onInit() {
     p.rejectUnknown();
     // Validates the config (a ConfigError names the key: "near_link_px: must be in (0, 200) px, got 300").
     evaluator_ = std::make_unique<evaluation::RunEvaluator>(config, [this](const auto& body, const auto& v) {
-      BodyVerdictPtr verdict = boost::make_shared<BodyVerdict>();
-      verdict->header.stamp.fromNSec(static_cast<std::uint64_t>(body.stamp_ns));
-      verdict->header.frame_id = body.frame_id;
-      verdict->id = body.id;
-      verdict->matcher = body.matcher;
-      verdict->found = v.found;
-      verdict->near_link = v.near_link;
-      verdict->on_link = v.on_link;
-      verdict->distance_px = v.distance_px;
-      verdict_pub_.publish(BodyVerdictConstPtr(verdict));
+      verdict_pub_.publish(toVerdictMessage(body, v));
     });
   } catch (const std::exception& e) {
     NODELET_FATAL("invalid parameter %s", e.what());
@@ -116,7 +97,7 @@ void EvaluatorNodelet::onInit() {
   subscribe<GroundTruthState>("ground_truth/state", 100, [this](const GroundTruthState& m, const auto&) {
     evaluator_->addTruth(stampOf(m.header.stamp), {m.id, poseFromMsg(m.link1_pose), poseFromMsg(m.link2_pose),
                                                    poseFromMsg(m.tool_pose), poseFromMsg(m.left_camera_pose),
-                                                   m.obstacle_distances});
+                                                   m.obstacle_distances, m.blocked != 0});
   });
   subscribe<FeatureFrame>("features", 100, [this](const FeatureFrame& m, const auto&) {
     evaluator_->metrics().timing().addFrame(m.processing_ms, m.sift_ms);
@@ -152,6 +133,8 @@ void EvaluatorNodelet::onInit() {
   });
   subscribe<JacobianGrid>("jacobian_grid", 2, [this](const auto&, const auto& ptr) { grid_ = ptr; });
   subscribe<ExperimentStatus>("experiment/status", 20, [this](const auto& m, const auto&) { onStatus(m); });
+  reach_ = std::make_unique<ReachRecorder>(getNodeHandle(), mutex_, evaluator_->metrics(), results_dir_,
+                                           [this] { return evaluator_->metrics().run().phase(); });
   NODELET_INFO("evaluator ready: results in %s", results_dir_.c_str());
 }
 

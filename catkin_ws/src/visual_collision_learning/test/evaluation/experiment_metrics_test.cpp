@@ -143,10 +143,28 @@ TEST(ExperimentMetrics, RoutesProbesByPhaseAndWritesOnlyTheBlocksItHas) {
   EXPECT_EQ(dump.find("\"jacobian\""), std::string::npos);       // no grid, no learning probes
   EXPECT_EQ(dump.find("\"body_tracking\""), std::string::npos);  // no tracked observations
   EXPECT_EQ(dump.find("\"body_cluster\""), std::string::npos);
+  EXPECT_EQ(dump.find("\"reaching\""), std::string::npos);  // no reach goals
+  EXPECT_EQ(dump.find("\"avoidance\""), std::string::npos);
   EXPECT_NE(dump.find("\"timing\": {"), std::string::npos);
 
   m.addProbe("jacobian_learning", 10);
   EXPECT_EQ(m.toJson(nullptr, 1.0).dump().find("\"jacobian\""), std::string::npos);  // still no grid
   const auto grid = ev::test::twoByTwoGrid();
   EXPECT_NE(m.toJson(&grid, 1.0).dump().find("\"jacobian\": {\n    \"cells\": 4,"), std::string::npos);
+}
+
+TEST(ExperimentMetrics, WritesAReachBlockForEachPhaseThatHadGoals) {
+  ev::ExperimentMetrics m(config());
+  ev::ReachGoalInput g;
+  g.phase = "my_goals";  // a user's own: not scored
+  m.reach().addGoal(g);
+  EXPECT_EQ(m.toJson(nullptr, 1.0).dump().find("\"reaching\""), std::string::npos);
+  g.phase = "reaching";
+  g.success = true;
+  m.reach().addGoal(g);
+  const std::string dump = m.toJson(nullptr, 1.0).dump();
+  EXPECT_NE(dump.find("\"reaching\": {\n    \"trials\": 0,\n"), std::string::npos) << dump;
+  EXPECT_EQ(dump.find("\"avoidance\""), std::string::npos);
+  EXPECT_LT(dump.find("\"reaching\""), dump.find("\"timing\""));
+  EXPECT_TRUE(m.reach().hasGoals("reaching"));
 }

@@ -6,6 +6,7 @@
 #include "visual_collision_learning/evaluation/body_tracking_accumulator.h"
 #include "visual_collision_learning/evaluation/collision_detection_accumulator.h"
 #include "visual_collision_learning/evaluation/jacobian_accumulator.h"
+#include "visual_collision_learning/evaluation/reach_accumulator.h"
 #include "visual_collision_learning/evaluation/run_status_accumulator.h"
 #include "visual_collision_learning/evaluation/sift_matching_accumulator.h"
 #include "visual_collision_learning/evaluation/timing_accumulator.h"
@@ -87,10 +88,13 @@ class ExperimentMetrics {
   JacobianAccumulator& jacobian() { return jacobian_; }
   TimingAccumulator& timing() { return timing_; }
   RunStatusAccumulator& run() { return run_; }
+  /// The `reach` goals of the driver's reaching and avoidance phases and the ground truth of their commands.
+  ReachAccumulator& reach() { return reach_; }
   const BodyExtractionAccumulator& bodies() const { return bodies_; }
   const SiftMatchingAccumulator& matches() const { return matches_; }
   const BodyTrackingAccumulator& tracking() const { return tracking_; }
   const BodyTrackingAccumulator& cluster() const { return cluster_; }
+  const ReachAccumulator& reach() const { return reach_; }
 
   /// "body found 95.0%, around link 100.0%, on link 90.0%; hand matches right 48.7%": the primary matcher over
   /// the body-acquisition probes so far, for a progress log.
@@ -101,7 +105,8 @@ class ExperimentMetrics {
   /// end, see sim::ArmKinematics::linkBoxSize), for drawing body_tracking's points_mm on the links; body_extraction and sift_matching when they have probes and
   /// data; body_tracking and body_cluster when they have observations; jacobian when `grid` (the final batch grid;
   /// may be null) and learning probes are there, with tracked_point when body_tracking has a point on the arm;
-  /// collision_detection and collision_detection_moved when their test sets ran; timing.
+  /// collision_detection and collision_detection_moved when their test sets ran; reaching and avoidance when their
+  /// phase had a `reach` goal (ReachAccumulator::block: the first goal the demo, the rest the trials); timing.
   /// @param wall_s the run's wall time so far [s]
   Json toJson(const jacobian::JacobianGrid* grid, double wall_s) const;
   /// toJson() written to `path` whole or not at all (writeFileAtomically). @throws std::runtime_error naming `path`.
@@ -117,6 +122,7 @@ class ExperimentMetrics {
   TimingAccumulator timing_;
   RunStatusAccumulator run_;
   CollisionDetectionAccumulator collision_, collision_moved_;
+  ReachAccumulator reach_;
   std::string default_recognizer_;
 };
 

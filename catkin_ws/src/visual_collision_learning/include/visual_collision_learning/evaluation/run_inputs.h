@@ -30,6 +30,7 @@ struct FrameTruth {
   Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();                  ///< link 2's tip
   Eigen::Isometry3d left_camera = Eigen::Isometry3d::Identity();           ///< left optical frame
   std::vector<double> obstacle_distances;  ///< least arm-obstacle distance per obstacle [m]; empty without obstacles
+  bool hit_obstacle = false;  ///< GroundTruthState.blocked: the commanded motion hit an obstacle
 };
 
 /// One body observation (body, body_detector/compare, body/tracked).

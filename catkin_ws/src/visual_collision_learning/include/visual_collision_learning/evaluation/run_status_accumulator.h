@@ -23,6 +23,9 @@ class RunStatusAccumulator {
     phases_ = phases;
   }
 
+  /// The phase of the last report ("" before any).
+  const std::string& phase() const { return phase_; }
+
   /// seed (0 before any report), aborted (the last report's phase is "aborted"), phases (a list of names).
   void writeTo(Json& root) const;
 

@@ -1,0 +1,35 @@
+#pragma once
+
+// The evaluator's messages as evaluation's plain inputs (evaluation/run_inputs.h), and its verdicts as messages.
+#include "visual_collision_learning/BodyObservation.h"
+#include "visual_collision_learning/BodyVerdict.h"
+#include "visual_collision_learning/evaluation/body_evaluation.h"
+#include "visual_collision_learning/evaluation/run_inputs.h"
+
+#include <Eigen/Core>
+#include <ros/time.h>
+#include <sensor_msgs/Image.h>
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+namespace visual_collision_learning {
+
+inline std::int64_t stampOf(const ros::Time& t) { return static_cast<std::int64_t>(t.toNSec()); }
+
+/// A two-joint array as a vector; NaN when it has another size.
+template <typename V>
+Eigen::Vector2d vec2(const V& v) {
+  return v.size() == 2 ? Eigen::Vector2d(v[0], v[1]) : Eigen::Vector2d(NAN, NAN);
+}
+
+/// No copy: the cv::Mat shares the message's data, and the message lives as long as the result.
+evaluation::SharedImage sharedImage(const sensor_msgs::ImageConstPtr& m, const std::string& encoding);
+
+evaluation::BodyInput bodyInput(const BodyObservation& m);
+
+/// evaluation/body: the verdict on `body`, with its stamp, frame, id and matcher.
+BodyVerdictConstPtr toVerdictMessage(const evaluation::BodyInput& body, const evaluation::BodyVerdict& v);
+
+}  // namespace visual_collision_learning
