@@ -97,11 +97,10 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/experiment_driver_nodelet.cpp
   src/nodelets/feature_conversions.cpp
   src/nodelets/feature_extractor_nodelet.cpp
-  src/nodelets/jacobian_conversions.cpp
   src/nodelets/grid_planner_nodelet.cpp
+  src/nodelets/jacobian_conversions.cpp
   src/nodelets/jacobian_estimator_nodelet.cpp
   src/nodelets/param_reader.cpp
-  src/nodelets/ros_experiment_ports.cpp
   src/nodelets/planner_conversions.cpp
   src/nodelets/reach_recorder.cpp
   src/nodelets/ros_experiment_ports.cpp
@@ -125,9 +124,9 @@ install(FILES test/rostest/test_nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 catkin_install_python(PROGRAMS
   scripts/make_report.py
+  scripts/reach.py
   scripts/sim_sweep.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-  scripts/reach.py
 
 # --- Tests -------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
@@ -162,6 +161,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/body_tracking.test)
   add_rostest(test/rostest/jacobian_sweep.test)
   add_rostest(test/rostest/collision_learning.test)
+  add_rostest(test/rostest/reach.test)
 
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
 endif()
@@ -178,7 +178,7 @@ if(benchmark_FOUND)
   add_executable(${PROJECT_NAME}_jacobian_bench bench/jacobian_bench.cpp)
   target_link_libraries(${PROJECT_NAME}_jacobian_bench ${PROJECT_NAME}_jacobian benchmark::benchmark)
   install(TARGETS ${PROJECT_NAME}_jacobian_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endif()
   add_executable(${PROJECT_NAME}_planning_bench bench/planning_bench.cpp)
   target_link_libraries(${PROJECT_NAME}_planning_bench ${PROJECT_NAME}_planning benchmark::benchmark)
   install(TARGETS ${PROJECT_NAME}_planning_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
