@@ -76,16 +76,17 @@ jacobian::JacobianPredictionRecord fromMessage(const JacobianPrediction& msg) {
   return prediction;
 }
 
+geometry_msgs::Point onImagePlane(const sensor_msgs::CameraInfo& info, const Eigen::Vector2d& px) {
+  geometry_msgs::Point p;
+  p.x = (px.x() - info.K[2]) / info.K[0];
+  p.y = (px.y() - info.K[5]) / info.K[4];
+  p.z = 1.0;
+  return p;
+}
+
 void toMessage(const std::vector<jacobian::JacobianArrow>& arrows, const sensor_msgs::CameraInfo& info,
                const ros::Time& stamp, visualization_msgs::MarkerArray& msg) {
-  const double fx = info.K[0], fy = info.K[4], cx = info.K[2], cy = info.K[5];
-  auto onPlane = [&](const Eigen::Vector2d& px) {
-    geometry_msgs::Point p;
-    p.x = (px.x() - cx) / fx;
-    p.y = (px.y() - cy) / fy;
-    p.z = 1.0;
-    return p;
-  };
+  auto onPlane = [&](const Eigen::Vector2d& px) { return onImagePlane(info, px); };
   msg.markers.clear();
   for (const jacobian::JacobianArrow& arrow : arrows) {
     const bool q1 = arrow.joint == 0;

@@ -1,5 +1,7 @@
 #include "planner_conversions.h"
 
+#include "jacobian_conversions.h"
+
 #include "visual_collision_learning/MotorCommand.h"
 #include "visual_collision_learning/planning/planner_model.h"
 
@@ -158,7 +160,9 @@ planning::ReachObservation RosReachArm::command(const Eigen::Vector2d& dq, bool 
   if (state && state->assessed) {
     const bool static_model = state->responsible_model < state->model_names.size() &&
                               state->model_names[state->responsible_model] == "static";
-    o.blocked = state->blocked || static_model;
+    // Collision-relevant features recognised count as well (the paper's switch); the reach loop still switches
+    // only a transition that left the body in its cell.
+    o.blocked = state->blocked || static_model || state->collision;
     for (const geometry_msgs::Point& p : state->collision_features) features_.emplace_back(p.x, p.y);
   } else if (!zero && o.found) {
     o.blocked = (o.body_px - last_px_).norm() < params_.still_px;
@@ -199,14 +203,8 @@ ImagePathPtr toPathMessage(const std::vector<Eigen::Vector2d>& path, const Eigen
 visualization_msgs::MarkerArrayPtr plannerMarkers(const planning::GridPlanner& planner,
                                                   const std::vector<Eigen::Vector2d>& path,
                                                   const Eigen::Vector2d& target, const sensor_msgs::CameraInfo& info) {
-  const double fx = info.K[0], fy = info.K[4], cx = info.K[2], cy = info.K[5];
-  auto onPlane = [&](const Eigen::Vector2d& px) {
-    geometry_msgs::Point p;
-    p.x = (px.x() - cx) / fx;
-    p.y = (px.y() - cy) / fy;
-    p.z = 1.0;
-    return p;
-  };
+  const double fx = info.K[0], fy = info.K[4];
+  auto onPlane = [&](const Eigen::Vector2d& px) { return onImagePlane(info, px); };
   auto marker = [&](const char* ns, int type, double scale, float r, float g, float b) {
     visualization_msgs::Marker m;
     m.header = info.header;

@@ -54,7 +54,8 @@ std::unique_ptr<planning::GridPlanner> makePlanner(const PlannerParams& params, 
 
 /// The arm over ROS for planning::reach: one RELATIVE MotorCommand on arm/command, then its arm/step, its body/tracked
 /// and, when a collision learner runs, its collision_state. Blocked: the learner's static model (Eq. 6) was
-/// responsible or it saw the body stay put; without a learner, the body moved less than still_px.
+/// responsible, it saw the body stay put, or it recognised collision-relevant features; without a learner, the
+/// body moved less than still_px.
 class RosReachArm : public planning::ReachArm {
  public:
   RosReachArm(ros::NodeHandle& nh, const PlannerParams& params, const std::atomic<bool>& stop);

@@ -24,18 +24,13 @@ namespace sim = visual_collision_learning::sim;
 using ex::testing::FakeArm;
 using ex::testing::FakeReach;
 using ex::testing::FakeScene;
+using ex::testing::paperLimits;
 using ex::testing::PostureTrackingPerception;
+using ex::testing::postureOf;
 using ex::testing::RecordingProgress;
 using visual_collision_learning::ConfigError;
 
 namespace {
-
-ex::JointLimits paperLimits() {
-  ex::JointLimits l;
-  l.q_min = Eigen::Vector2d(0.0, jac::degToRad(50));
-  l.q_max = Eigen::Vector2d(jac::degToRad(50), jac::degToRad(150));
-  return l;
-}
 
 /// config/experiment.yaml's avoidance section.
 ex::AvoidancePhase::Config avoidanceConfig(int trials) {
@@ -83,10 +78,6 @@ struct Rig {
   FakeReach reach{arm, scene};
   ex::PhaseContext context;
 };
-
-Eigen::Vector2d postureOf(const Eigen::Vector2d& target_px) {
-  return target_px / PostureTrackingPerception::kPxPerRad;
-}
 
 /// Our own ground truth: the default scene's arm and the box the phase placed.
 class Truth {

@@ -3,6 +3,7 @@
 // Ports that record what a phase asks and answer like an ideal arm, for the phase unit tests.
 
 #include "visual_collision_learning/experiment/ports.h"
+#include "visual_collision_learning/jacobian/jacobian_grid_spec.h"
 
 #include <string>
 #include <vector>
@@ -150,6 +151,19 @@ class FakeReach : public ReachPort {
   const FakeArm& arm_;
   const FakeScene& scene_;
 };
+
+/// The paper's joint range (the default scene's): q1 in [0, 50] deg, q2 in [50, 150] deg.
+inline JointLimits paperLimits() {
+  JointLimits l;
+  l.q_min = Eigen::Vector2d(0.0, jacobian::degToRad(50));
+  l.q_max = Eigen::Vector2d(jacobian::degToRad(50), jacobian::degToRad(150));
+  return l;
+}
+
+/// The posture at which PostureTrackingPerception sees the body at `target_px`.
+inline Eigen::Vector2d postureOf(const Eigen::Vector2d& target_px) {
+  return target_px / PostureTrackingPerception::kPxPerRad;
+}
 
 }  // namespace testing
 }  // namespace experiment

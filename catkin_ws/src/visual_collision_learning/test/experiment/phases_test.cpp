@@ -18,17 +18,11 @@ namespace jac = visual_collision_learning::jacobian;
 using ex::testing::FakeArm;
 using ex::testing::FakePerception;
 using ex::testing::FakeScene;
+using ex::testing::paperLimits;
 using ex::testing::RecordingProgress;
 using visual_collision_learning::ConfigError;
 
 namespace {
-
-ex::JointLimits paperLimits() {
-  ex::JointLimits l;
-  l.q_min = Eigen::Vector2d(0.0, jac::degToRad(50));
-  l.q_max = Eigen::Vector2d(jac::degToRad(50), jac::degToRad(150));
-  return l;
-}
 
 struct Rig {
   FakeArm arm{paperLimits()};

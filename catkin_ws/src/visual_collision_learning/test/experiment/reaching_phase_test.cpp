@@ -16,18 +16,13 @@ namespace jac = visual_collision_learning::jacobian;
 using ex::testing::FakeArm;
 using ex::testing::FakeReach;
 using ex::testing::FakeScene;
+using ex::testing::paperLimits;
 using ex::testing::PostureTrackingPerception;
+using ex::testing::postureOf;
 using ex::testing::RecordingProgress;
 using visual_collision_learning::ConfigError;
 
 namespace {
-
-ex::JointLimits paperLimits() {
-  ex::JointLimits l;
-  l.q_min = Eigen::Vector2d(0.0, jac::degToRad(50));
-  l.q_max = Eigen::Vector2d(jac::degToRad(50), jac::degToRad(150));
-  return l;
-}
 
 ex::ReachingPhase::Config reachingConfig(int trials) {
   ex::ReachingPhase::Config c;
@@ -51,10 +46,6 @@ struct Rig {
   FakeReach reach{arm, scene};
   ex::PhaseContext context;
 };
-
-Eigen::Vector2d postureOf(const Eigen::Vector2d& target_px) {
-  return target_px / PostureTrackingPerception::kPxPerRad;
-}
 
 ex::ReachOutcome failure(std::uint32_t steps, const std::string& reason) {
   ex::ReachOutcome o;
