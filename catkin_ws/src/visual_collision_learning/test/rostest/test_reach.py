@@ -41,7 +41,7 @@ class ReachTest(unittest.TestCase):
             by_phase = {}
             for p, r in results:
                 by_phase.setdefault(p, []).append(r)
-        self.assertEqual(phase[0], 'avoidance', 'the run ended in phase %s (aborted?)' % phase[0])
+        self.assertEqual(phase[0], 'done', 'the run ended as %s' % phase[0])
         self.assertEqual(len(by_phase.get('reaching', [])), 2, 'reaching: the demo and one trial')
         self.assertEqual(len(by_phase.get('avoidance', [])), 2, 'avoidance: the demo and one trial')
         free, around = by_phase['reaching'][0], by_phase['avoidance'][0]
