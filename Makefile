@@ -31,7 +31,7 @@ build: deps
 # The whole experiment, headless, default scene: results/latest/{metrics.json,report.md,figures/,models/}.
 # First body acquisition and the Jacobian at camera noise sigma = $(NOISE) (results/latest_noise$(NOISE)/), then
 # every phase without noise; report.md shows the noisy run's tracking and Jacobian figures beside its own.
-DEMO_LOG := grep --line-buffered -E '\[(body_acquisition|jacobian_learning|jacobian_estimator|body_tracker|collision_learning|evaluator)\]|phase [0-9]|ready|learning (on|off)|FATAL|ERROR|WARN|wrote' || true
+DEMO_LOG := grep --line-buffered -E '\[(body_acquisition|jacobian_learning|jacobian_estimator|body_tracker|collision_learning|evaluator)\]|(reaching|avoidance) [0-9]+/|planner grid|phase [0-9]|ready|learning (on|off)|FATAL|ERROR|WARN|wrote' || true
 demo: build
 	@rm -f $(RESULTS)/metrics.json $(RESULTS)/report.md $(RESULTS_NOISE)/metrics.json $(RESULTS_NOISE)/report.md
 	@mkdir -p $(RESULTS) $(RESULTS_NOISE)

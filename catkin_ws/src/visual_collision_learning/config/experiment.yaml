@@ -181,7 +181,7 @@ evaluator:
   match_tolerances_px: [1.0, 2.0, 3.0]   # Table 2 again at each (sift_matching.at_px), each in (0, 50) px
   contact_distance: 0.01      # [m] an image shows a collision when the arm is this close to an obstacle
 
-grid_planner:                 # paper Sec. 3.4: value iteration on an image grid, the reach action
+planner:                      # the GridPlanner nodelet, paper Sec. 3.4: value iteration on an image grid, the reach action
   grid:
     m1: 10                    # columns (along x) and rows of the image grid
     m2: 10

@@ -49,7 +49,7 @@
     <param name="noise_store_path" value="$(arg results_dir)/models/noise_features.yml"/>
     <param name="memory_path" value="$(arg results_dir)/models/collision_features.yml"/>
   </node>
-  <node pkg="nodelet" type="nodelet" name="grid_planner"
+  <node pkg="nodelet" type="nodelet" name="planner"
         args="load visual_collision_learning/GridPlanner $(arg manager) --no-bond" output="screen">
     <param name="model_path" value="$(arg results_dir)/models/planner.yml"/>
   </node>

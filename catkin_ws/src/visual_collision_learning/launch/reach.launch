@@ -38,7 +38,7 @@
     <param name="noise_store_path" value="$(arg models_dir)/noise_features.yml"/>
     <param name="load_memory" value="$(arg models_dir)/collision_features.yml"/>
   </node>
-  <node pkg="nodelet" type="nodelet" name="grid_planner"
+  <node pkg="nodelet" type="nodelet" name="planner"
         args="load visual_collision_learning/GridPlanner $(arg manager) --no-bond" output="screen">
     <param name="load_model" value="$(arg models_dir)/planner.yml"/>
     <param name="model_path" value="$(arg models_dir)/planner.yml"/>

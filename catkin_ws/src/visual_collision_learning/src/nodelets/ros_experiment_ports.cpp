@@ -30,7 +30,10 @@ RosArmPort::RosArmPort(ros::NodeHandle& nh, const experiment::JointLimits& limit
                        const std::atomic<bool>& stop)
     : steps_(stop), limits_(limits), step_timeout_(step_timeout), stop_(stop) {
   command_pub_ = nh.advertise<MotorCommand>("arm/command", 10);
-  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, [this](const StepResultConstPtr& m) { steps_.put(m->id, m); });
+  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, [this](const StepResultConstPtr& m) {
+    ++answered_;
+    steps_.put(m->id, m);
+  });
 }
 
 experiment::ArmStep RosArmPort::move(const Eigen::Vector2d& q, Mode mode) {
@@ -163,7 +166,7 @@ void RosProgressPort::report(const experiment::Progress& p) {
   if (p.phase != phase_) {
     phase_ = p.phase;
     phase_start_ = ros::WallTime::now();
-    phase_first_command_ = arm_.commandsSent();
+    phase_first_command_ = arm_.commandsAnswered();
   }
   ExperimentStatusPtr s = boost::make_shared<ExperimentStatus>();
   s->header.stamp = ros::Time::now();
@@ -175,7 +178,7 @@ void RosProgressPort::report(const experiment::Progress& p) {
   s->phase_done = p.phase_done;
   s->experiment_done = false;
   s->phase_wall_s = (ros::WallTime::now() - phase_start_).toSec();
-  s->commands = arm_.commandsSent() - phase_first_command_;
+  s->commands = arm_.commandsAnswered() - phase_first_command_;
   s->seed = seed_;
   s->probe_id = p.probe_id;
   status_pub_.publish(ExperimentStatusConstPtr(s));

@@ -49,6 +49,8 @@ class RosArmPort : public experiment::ArmPort {
   experiment::ArmStep move(const Eigen::Vector2d& q, Mode mode) override;
   experiment::JointLimits jointLimits() const override { return limits_; }
   std::uint32_t commandsSent() const { return commands_; }
+  /// Every arm/step seen, the planner's commands too (a phase through the reach action sends none itself).
+  std::uint32_t commandsAnswered() const { return answered_; }
   bool connected() const { return command_pub_.getNumSubscribers() > 0; }
   void wakeAll() { steps_.wakeAll(); }
 
@@ -61,6 +63,7 @@ class RosArmPort : public experiment::ArmPort {
   const std::atomic<bool>& stop_;
   std::uint32_t next_id_ = 1;
   std::atomic<std::uint32_t> commands_{0};
+  std::atomic<std::uint32_t> answered_{0};
 };
 
 class RosPerceptionPort : public experiment::PerceptionPort {
