@@ -196,6 +196,7 @@ planner:                      # the GridPlanner nodelet, paper Sec. 3.4: value i
   reach:
     goal_threshold_px: 0.0    # reached within this of the target [px]; 0: half the smaller cell side
     max_steps: 200            # a goal's default (its max_steps: 0)
+    max_misses: 3             # a transition that took the body to a no better cell this often is switched too
   controller:
     damping: 5.0              # of J's inverse [px/rad]
     max_joint_step: 0.19      # a larger step is scaled down to this on its largest joint [rad]: one cell per command

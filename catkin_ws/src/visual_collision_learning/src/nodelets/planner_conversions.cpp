@@ -57,6 +57,7 @@ PlannerParams readPlannerParams(ParamReader& p) {
   ParamReader reach = p.child("reach");
   reach.get("goal_threshold_px", out.reach.goal_threshold_px);
   reach.get("max_steps", out.reach.max_steps);
+  reach.get("max_misses", out.reach.max_misses);
   reach.rejectUnknown();
   ParamReader controller = p.child("controller");
   controller.get("damping", out.reach.controller.damping);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+#include <vector>
 
 namespace visual_collision_learning {
 namespace planning {
@@ -15,6 +16,7 @@ void ReachConfig::validate() const {
     throw ConfigError(p + "goal_threshold_px", mustBe(">= 0 px (0: half a cell)", goal_threshold_px));
   }
   if (max_steps < 1 || max_steps > 100000) throw ConfigError(p + "max_steps", mustBe("in [1, 100000]", max_steps));
+  if (max_misses < 1 || max_misses > 1000) throw ConfigError(p + "max_misses", mustBe("in [1, 1000]", max_misses));
   controller.validate();
 }
 
@@ -37,6 +39,7 @@ ReachResult reach(GridPlanner& planner, const jacobian::JacobianGrid& jacobians,
   const double threshold = config.goal_threshold_px > 0 ? config.goal_threshold_px : 0.5 * grid.cellSize().minCoeff();
   planner.setTarget(*goal);
   planner.solve();
+  std::vector<int> misses(static_cast<std::size_t>(grid.cellCount() * kActionCount), 0);
   ReachObservation now = start;
   r.path.push_back(now.body_px);
   while (true) {
@@ -84,10 +87,16 @@ ReachResult reach(GridPlanner& planner, const jacobian::JacobianGrid& jacobians,
       r.reason = "the body was not observed after command " + std::to_string(r.steps);
       return r;
     }
-    // A blocked transition: switch it to the static model (Eq. 6) and plan again.
-    if (action && next.blocked && grid.cellOf(next.body_px) == cell) {
+    // A blocked transition: switch it to the static model (Eq. 6) and plan again. One that keeps making no progress
+    // is switched too, or a cycle of them (a joint limit the arm slides along) would run to max_steps.
+    const std::optional<int> landed = grid.cellOf(next.body_px);
+    if (action && next.blocked && landed == cell) {
       if (planner.block(*cell, *action)) planner.solve();
       ++r.blocked;
+    } else if (action && landed && landed != cell && planner.value(*landed) <= planner.value(*cell) &&
+               ++misses[static_cast<std::size_t>(*cell * kActionCount + static_cast<int>(*action))] >= config.max_misses) {
+      if (planner.block(*cell, *action)) planner.solve();
+      ++r.missed;
     }
     now = next;
     r.path.push_back(now.body_px);

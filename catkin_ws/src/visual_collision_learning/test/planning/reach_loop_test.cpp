@@ -154,3 +154,32 @@ TEST(ReachLoop, TheShortestGridPathIsTheManhattanDistanceInCells) {
   EXPECT_EQ(planning::freeGridSteps(g, {55, 45}, {50, 50}), 0);
   EXPECT_FALSE(planning::freeGridSteps(g, {10, 10}, {150, 10}));
 }
+
+TEST(ReachLoop, ATransitionThatKeepsMissingItsCellIsSwitchedInsteadOfCyclingToMaxSteps) {
+  // A slide: a command to the right out of cell (1, 2) puts the body one cell to the left instead, as an arm at a
+  // joint limit may slide along it. From there the plan is right again, so without learning from the misses the
+  // loop would cycle between the two cells until max_steps.
+  class SlidingArm : public FakeArm {
+   public:
+    SlidingArm() : FakeArm({10, 50}, noWall) {}
+    planning::ReachObservation move(const Eigen::Vector2d& dq) override {
+      const Eigen::Vector2d p = now().body_px;
+      if (p.x() >= 20 && p.x() < 40 && p.y() >= 40 && p.y() < 60 && dq.x() > 0) {
+        return FakeArm::move(Eigen::Vector2d(-20.0, 0.0) / kPxPerRad);
+      }
+      return FakeArm::move(dq);
+    }
+  };
+  planning::GridPlanner planner(fiveByFive());
+  SlidingArm arm;
+  planning::ReachConfig c;
+  c.max_steps = 100;
+  const planning::ReachResult r = planning::reach(planner, uniformJacobian(), arm, arm.now(), {90, 50}, c);
+  ASSERT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.missed, 1);
+  EXPECT_EQ(r.blocked, 0);
+  EXPECT_LT(r.steps, 20);
+  EXPECT_TRUE(planner.blocked(fiveByFive().index(1, 2), planning::Action::kRight));
+  c.max_misses = 0;
+  EXPECT_THROW(planning::reach(planner, uniformJacobian(), arm, arm.now(), {90, 50}, c), planning::ConfigError);
+}

@@ -34,6 +34,11 @@ class ReachArm {
 struct ReachConfig {
   double goal_threshold_px = 0.0;  ///< reached within this of the target [px]; 0: half the smaller cell side
   int max_steps = 200;             ///< in [1, 100000]
+  /// A transition whose command this many times took the body to another cell of no higher value (not the planned
+  /// neighbour: a slow step that stays in its cell is no miss) is switched to the static model
+  /// as well (the arm cannot make it as planned, e.g. at a joint limit: it slides instead of stopping), so that no
+  /// cycle of such moves runs to max_steps; in [1, 1000].
+  int max_misses = 3;
   ControllerConfig controller;
 
   /// Throws ConfigError naming the first field out of range ("planning.reach.<field>", "planning.controller.<field>").
@@ -52,6 +57,7 @@ struct ReachResult {
   int steps = 0;                       ///< commands sent
   std::vector<Eigen::Vector2d> path;   ///< body positions, the start first [px]
   int blocked = 0;                     ///< commands after which the transition tried was switched to Eq. 6
+  int missed = 0;                      ///< transitions switched after max_misses commands that made no progress
   std::string reason;                  ///< why not, on failure
 };
 
@@ -59,7 +65,7 @@ struct ReachResult {
 /// action of `planner` gives the neighbour cell; controlStep() turns the step to its centre into dq; after each
 /// command the observation gives the new state. When a command leaves the body in its cell and the observation
 /// says blocked, that (cell, action) is switched to the static model and value iteration runs again, so the plan
-/// goes around. Ends with success within goal_threshold_px of the target, or with a reason: the target or the body
+/// goes around; so is one that max_misses times took the body to another cell of no higher value. Ends with success within goal_threshold_px of the target, or with a reason: the target or the body
 /// outside the grid, no body, an unreachable target, no valid Jacobian, max_steps, the arm's own error, or
 /// `cancelled` returning true before a command (an action's preempt).
 /// `planner` keeps what was learnt (its blocked transitions) for the next goal.
