@@ -196,11 +196,13 @@ planner:                      # the GridPlanner nodelet, paper Sec. 3.4: value i
   reach:
     goal_threshold_px: 0.0    # reached within this of the target [px]; 0: half the smaller cell side
     max_steps: 200            # a goal's default (its max_steps: 0)
-    max_misses: 3             # a transition that took the body to a no better cell this often is switched too
+    max_misses: 3             # a transition that took the body to a no better cell this often, or that many stalls
+                              # in a row, is switched too (in the target's cell the stalls end the goal)
+    still_px: 1.5             # a command that moved the body less than this stalled [px]; with no collision
+                              # learner, vision alone calls it blocked
   controller:
     damping: 5.0              # of J's inverse [px/rad]
     max_joint_step: 0.19      # a larger step is scaled down to this on its largest joint [rad]: one cell per command
                               # mostly, yet under the learners' 0.2 (larger is repositioning, never assessed)
   step_timeout: 10.0          # wait for arm/step and body/tracked of a command [s]
   collision_timeout: 2.0      # wait for collision_state [s]; with no collision learner, vision alone says blocked
-  still_px: 1.5               # vision alone: a command that moved the body less than this was blocked [px]

@@ -9,6 +9,7 @@
   <arg name="sim" default="true" doc="false: the arm's own driver serves the arm and camera topics"/>
   <arg name="rviz" default="false"/>
   <arg name="noise" default="" doc="camera noise stddev [grey levels] over the scene's; empty: the scene's"/>
+  <arg name="save_model" default="false" doc="true: the blocked transitions learnt here are written back to models_dir/planner.yml"/>
   <arg name="manager" default="vcl_manager"/>
 
   <rosparam command="load" file="$(arg config)"/>
@@ -41,6 +42,6 @@
   <node pkg="nodelet" type="nodelet" name="planner"
         args="load visual_collision_learning/GridPlanner $(arg manager) --no-bond" output="screen">
     <param name="load_model" value="$(arg models_dir)/planner.yml"/>
-    <param name="model_path" value="$(arg models_dir)/planner.yml"/>
+    <param if="$(arg save_model)" name="model_path" value="$(arg models_dir)/planner.yml"/>
   </node>
 </launch>

@@ -51,6 +51,7 @@ class GridPlannerNodelet : public nodelet::Nodelet {
   sensor_msgs::ImageConstPtr image_;
   sensor_msgs::CameraInfoConstPtr info_;
   std::mutex plan_mutex_;  // guards making planner_ (the execute thread or the status callback); never reset after
+  std::mutex use_mutex_;   // held while a goal uses planner_ and while it is saved
   std::unique_ptr<planning::GridPlanner> planner_;
 };
 
@@ -99,8 +100,9 @@ void GridPlannerNodelet::onInit() {
   status_sub_ = nh.subscribe<ExperimentStatus>("experiment/status", 10, [this](const ExperimentStatusConstPtr& m) {
     if (m->phase_done && m->phase == params_.learn_phase) {  // learning is over: the grid is made and saved now
       std::string why;
-      if (planner(why)) save();
-      else NODELET_WARN("%s", why.c_str());
+      std::unique_lock<std::mutex> use(use_mutex_, std::try_to_lock);  // else a goal runs and saves at its end
+      if (!planner(why)) NODELET_WARN("%s", why.c_str());
+      else if (use) save();
     }
   });
   server_ = std::make_unique<actionlib::SimpleActionServer<ReachAction>>(
@@ -133,6 +135,7 @@ void GridPlannerNodelet::execute(const ReachGoalConstPtr& goal) {
     std::lock_guard<std::mutex> lock(mutex_);
     jacobians = jacobians_;
   }
+  std::lock_guard<std::mutex> use(use_mutex_);
   planning::GridPlanner* plan = planner(result.reason);
   if (!std::isfinite(target.x()) || !std::isfinite(target.y())) {
     result.reason = "the target is not a finite pixel";
@@ -190,10 +193,13 @@ void GridPlannerNodelet::publish(const std::vector<Eigen::Vector2d>& path, const
   }
   path_pub_.publish(ImagePathConstPtr(toPathMessage(path, target, done, success, info ? info->header.frame_id : "")));
   if (info) markers_pub_.publish(visualization_msgs::MarkerArrayConstPtr(plannerMarkers(*planner_, path, target, *info)));
-  if (image && debug_pub_.getNumSubscribers() > 0) {
+  if (!image || debug_pub_.getNumSubscribers() == 0) return;
+  try {  // a picture never ends a goal (a real camera's encoding, say)
     planning::ReachDrawing drawing{path, target, arm_->collisionFeatures()};
     const cv::Mat out = planning::drawReach(cv_bridge::toCvShare(image, sensor_msgs::image_encodings::RGB8)->image, *planner_, drawing);
     debug_pub_.publish(cv_bridge::CvImage(image->header, sensor_msgs::image_encodings::RGB8, out).toImageMsg());
+  } catch (const std::exception& e) {
+    NODELET_ERROR_THROTTLE(5.0, "no planner/debug_image: %s", e.what());
   }
 }
 

@@ -58,6 +58,7 @@ PlannerParams readPlannerParams(ParamReader& p) {
   reach.get("goal_threshold_px", out.reach.goal_threshold_px);
   reach.get("max_steps", out.reach.max_steps);
   reach.get("max_misses", out.reach.max_misses);
+  reach.get("still_px", out.reach.still_px);
   reach.rejectUnknown();
   ParamReader controller = p.child("controller");
   controller.get("damping", out.reach.controller.damping);
@@ -67,10 +68,8 @@ PlannerParams readPlannerParams(ParamReader& p) {
 
   p.get("step_timeout", out.step_timeout);
   p.get("collision_timeout", out.collision_timeout);
-  p.get("still_px", out.still_px);
   if (!(out.step_timeout > 0)) throw ParamError(p.fullName("step_timeout") + ": must be > 0 s");
   if (!(out.collision_timeout >= 0)) throw ParamError(p.fullName("collision_timeout") + ": must be >= 0 s");
-  if (!(out.still_px > 0 && out.still_px < 100)) throw ParamError(p.fullName("still_px") + ": must be in (0, 100) px");
   p.get("model_path", out.model_path);
   p.get("load_model", out.load_model);
   return out;
@@ -91,7 +90,8 @@ std::unique_ptr<planning::GridPlanner> loadPlanner(const PlannerParams& params, 
 }
 
 void savePlanner(const planning::GridPlanner& planner, const std::string& path) {
-  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
   planning::savePlannerModel({planner.grid(), planner.blockedTransitions()}, path);
 }
 
@@ -115,7 +115,10 @@ std::unique_ptr<planning::GridPlanner> makePlanner(const PlannerParams& params, 
 RosReachArm::RosReachArm(ros::NodeHandle& nh, const PlannerParams& params, const std::atomic<bool>& stop)
     : params_(params), steps_(stop), bodies_(stop), collisions_(stop) {
   command_pub_ = nh.advertise<MotorCommand>("arm/command", 10);
-  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, [this](const StepResultConstPtr& m) { steps_.put(m->id, m); });
+  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, [this](const StepResultConstPtr& m) {
+    if (m->id > highest_answered_) highest_answered_ = m->id;
+    steps_.put(m->id, m);
+  });
   body_sub_ = nh.subscribe<BodyObservation>("body/tracked", 50,
                                             [this](const BodyObservationConstPtr& m) { bodies_.put(m->id, m); });
   collision_sub_ = nh.subscribe<CollisionState>("collision_state", 50,
@@ -140,6 +143,7 @@ planning::ReachObservation RosReachArm::command(const Eigen::Vector2d& dq, bool 
   if (!armConnected()) throw std::runtime_error("nobody subscribes to arm/command: is the arm (simulator) running?");
   MotorCommandPtr cmd = boost::make_shared<MotorCommand>();
   cmd->header.stamp = ros::Time::now();
+  next_id_ = std::max(next_id_, highest_answered_ + 1);
   cmd->id = next_id_++;
   cmd->mode = MotorCommand::RELATIVE;
   cmd->q = {dq[0], dq[1]};
@@ -166,7 +170,7 @@ planning::ReachObservation RosReachArm::command(const Eigen::Vector2d& dq, bool 
     o.blocked = state->blocked || static_model || state->collision;
     for (const geometry_msgs::Point& p : state->collision_features) features_.emplace_back(p.x, p.y);
   } else if (!zero && o.found) {
-    o.blocked = (o.body_px - last_px_).norm() < params_.still_px;
+    o.blocked = (o.body_px - last_px_).norm() < params_.reach.still_px;
   }
   if (o.found) last_px_ = o.body_px;
   return o;
@@ -248,8 +252,10 @@ visualization_msgs::MarkerArrayPtr plannerMarkers(const planning::GridPlanner& p
   }
   visualization_msgs::Marker blocked = marker("blocked", visualization_msgs::Marker::LINE_LIST, 0.003, 1.0f, 0.1f, 0.1f);
   for (const auto& [cell, action] : planner.blockedTransitions()) {
+    const std::optional<int> beyond = planning::neighbour(grid, cell, action);
+    if (!beyond) continue;  // a border: nothing to draw
     const Eigen::Vector2d c = grid.centre(cell);
-    const Eigen::Vector2d to = c + 0.5 * (grid.centre(*planning::neighbour(grid, cell, action)) - c);
+    const Eigen::Vector2d to = c + 0.5 * (grid.centre(*beyond) - c);
     const Eigen::Vector2d across(-(to - c).y() * size.x() / std::max(1e-9, (to - c).norm()) * 0.5,
                                  (to - c).x() * size.y() / std::max(1e-9, (to - c).norm()) * 0.5);
     blocked.points.push_back(onPlane(to - across));

@@ -30,7 +30,6 @@ struct PlannerParams {
   planning::ReachConfig reach;
   double step_timeout = 10.0;       ///< [s] for arm/step and body/tracked of a command
   double collision_timeout = 2.0;   ///< [s] for collision_state; without one, vision alone says blocked
-  double still_px = 1.5;            ///< vision alone: a command that moved the body less than this was blocked
   std::string model_path, load_model;
   std::string learn_phase = "jacobian_learning";  ///< at its end (experiment/status) the grid is made; "": at the first goal
 };
@@ -55,7 +54,7 @@ std::unique_ptr<planning::GridPlanner> makePlanner(const PlannerParams& params, 
 /// The arm over ROS for planning::reach: one RELATIVE MotorCommand on arm/command, then its arm/step, its body/tracked
 /// and, when a collision learner runs, its collision_state. Blocked: the learner's static model (Eq. 6) was
 /// responsible, it saw the body stay put, or it recognised collision-relevant features; without a learner, the
-/// body moved less than still_px.
+/// body moved less than reach.still_px.
 class RosReachArm : public planning::ReachArm {
  public:
   RosReachArm(ros::NodeHandle& nh, const PlannerParams& params, const std::atomic<bool>& stop);
@@ -78,7 +77,9 @@ class RosReachArm : public planning::ReachArm {
   IdMailbox<StepResult> steps_;
   IdMailbox<BodyObservation> bodies_;
   IdMailbox<CollisionState> collisions_;
-  std::uint32_t next_id_ = 2000000000u;  // apart from the driver's ids, which count from 1
+  // Ids continue after the highest answered on arm/step (the driver's too), so that they rise across commanders.
+  std::uint32_t next_id_ = 1;
+  std::atomic<std::uint32_t> highest_answered_{0};
   Eigen::Vector2d last_px_ = Eigen::Vector2d::Zero();
   std::vector<Eigen::Vector2d> features_;
 };

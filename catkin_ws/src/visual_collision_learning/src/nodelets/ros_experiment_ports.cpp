@@ -1,5 +1,7 @@
 #include "ros_experiment_ports.h"
 
+#include <algorithm>
+
 #include "jacobian_conversions.h"
 #include "visual_collision_learning/MotorCommand.h"
 
@@ -32,6 +34,7 @@ RosArmPort::RosArmPort(ros::NodeHandle& nh, const experiment::JointLimits& limit
   command_pub_ = nh.advertise<MotorCommand>("arm/command", 10);
   step_sub_ = nh.subscribe<StepResult>("arm/step", 50, [this](const StepResultConstPtr& m) {
     ++answered_;
+    if (m->id > highest_answered_) highest_answered_ = m->id;
     steps_.put(m->id, m);
   });
 }
@@ -40,6 +43,7 @@ experiment::ArmStep RosArmPort::move(const Eigen::Vector2d& q, Mode mode) {
   if (stop_ || !ros::ok()) throw experiment::PortError("shutting down");
   MotorCommandPtr cmd = boost::make_shared<MotorCommand>();
   cmd->header.stamp = ros::Time::now();
+  next_id_ = std::max(next_id_, highest_answered_ + 1);
   cmd->id = next_id_++;
   cmd->mode = mode == Mode::kRelative ? MotorCommand::RELATIVE : MotorCommand::ABSOLUTE;
   cmd->q = {q[0], q[1]};

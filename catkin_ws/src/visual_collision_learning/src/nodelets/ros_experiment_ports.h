@@ -61,7 +61,10 @@ class RosArmPort : public experiment::ArmPort {
   experiment::JointLimits limits_;
   double step_timeout_;
   const std::atomic<bool>& stop_;
+  // Ids continue after the highest answered on arm/step, so that they rise across every commander of the arm (the
+  // planner's too): the joins by id keep the newest when full.
   std::uint32_t next_id_ = 1;
+  std::atomic<std::uint32_t> highest_answered_{0};
   std::atomic<std::uint32_t> commands_{0};
   std::atomic<std::uint32_t> answered_{0};
 };

@@ -132,10 +132,20 @@ void GridPlanner::setTarget(int cell) {
 bool GridPlanner::block(int cell, Action action) {
   checkCell(cell, "block");
   bool& b = blocked_[static_cast<std::size_t>(cell)][static_cast<std::size_t>(action)];
-  if (b) return false;
+  if (b || !neighbour(grid_, cell, action)) return false;  // a step off the grid stays anyway
   b = true;
   moves_[static_cast<std::size_t>(cell)] &= static_cast<std::uint8_t>(~bit(action));
   ++blocked_count_;
+  return true;
+}
+
+bool GridPlanner::unblock(int cell, Action action) {
+  checkCell(cell, "unblock");
+  bool& b = blocked_[static_cast<std::size_t>(cell)][static_cast<std::size_t>(action)];
+  if (!b) return false;
+  b = false;
+  moves_[static_cast<std::size_t>(cell)] |= bit(action);
+  --blocked_count_;
   return true;
 }
 

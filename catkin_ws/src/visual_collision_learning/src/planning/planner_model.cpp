@@ -108,6 +108,9 @@ PlannerModel loadPlannerModel(const std::string& path) {
     int action = 0;
     while (action < kActionCount && name != kActionNames[action]) ++action;
     if (action == kActionCount) r.failAt(action_at, "unknown action '" + name + "' (up, down, left or right)");
+    if (!neighbour(model.grid, cell, static_cast<Action>(action))) {
+      r.failAt(action_at, "'" + name + "' from cell " + std::to_string(cell) + " leaves the grid: no transition to block");
+    }
     r.expect("}");
     r.end();
     model.blocked.emplace_back(cell, static_cast<Action>(action));

@@ -17,6 +17,7 @@ void ReachConfig::validate() const {
   }
   if (max_steps < 1 || max_steps > 100000) throw ConfigError(p + "max_steps", mustBe("in [1, 100000]", max_steps));
   if (max_misses < 1 || max_misses > 1000) throw ConfigError(p + "max_misses", mustBe("in [1, 1000]", max_misses));
+  if (!(still_px > 0 && still_px < 100)) throw ConfigError(p + "still_px", mustBe("in (0, 100) px", still_px));
   controller.validate();
 }
 
@@ -39,7 +40,18 @@ ReachResult reach(GridPlanner& planner, const jacobian::JacobianGrid& jacobians,
   const double threshold = config.goal_threshold_px > 0 ? config.goal_threshold_px : 0.5 * grid.cellSize().minCoeff();
   planner.setTarget(*goal);
   planner.solve();
+  // A miss says the controller could not make a transition from where the body was in its cell, not that an
+  // obstacle stands there: those switches last for this goal only, or a cell near a joint limit or the box
+  // collects them goal after goal until no way seems left.
+  struct SoftSwitches {
+    GridPlanner& planner;
+    std::vector<std::pair<int, Action>> switched;
+    ~SoftSwitches() {
+      for (const auto& [c, a] : switched) planner.unblock(c, a);
+    }
+  } soft{planner, {}};
   std::vector<int> misses(static_cast<std::size_t>(grid.cellCount() * kActionCount), 0);
+  int stalls = 0;  // commands in a row that left the body where it was
   ReachObservation now = start;
   r.path.push_back(now.body_px);
   while (true) {
@@ -90,13 +102,26 @@ ReachResult reach(GridPlanner& planner, const jacobian::JacobianGrid& jacobians,
     // A blocked transition: switch it to the static model (Eq. 6) and plan again. One that keeps making no progress
     // is switched too, or a cycle of them (a joint limit the arm slides along) would run to max_steps.
     const std::optional<int> landed = grid.cellOf(next.body_px);
+    stalls = (next.body_px - now.body_px).norm() < config.still_px ? stalls + 1 : 0;
     if (action && next.blocked && landed == cell) {
       if (planner.block(*cell, *action)) planner.solve();
       ++r.blocked;
-    } else if (action && landed && landed != cell && planner.value(*landed) <= planner.value(*cell) &&
-               ++misses[static_cast<std::size_t>(*cell * kActionCount + static_cast<int>(*action))] >= config.max_misses) {
-      if (planner.block(*cell, *action)) planner.solve();
+      stalls = 0;
+    } else if (action && ((landed && landed != cell && planner.value(*landed) <= planner.value(*cell) &&
+                           ++misses[static_cast<std::size_t>(*cell * kActionCount + static_cast<int>(*action))] >=
+                               config.max_misses) ||
+                          stalls >= config.max_misses)) {
+      if (planner.block(*cell, *action)) {
+        soft.switched.emplace_back(*cell, *action);
+        planner.solve();
+      }
       ++r.missed;
+      stalls = 0;
+    } else if (!action && stalls >= config.max_misses) {
+      now = next;
+      r.path.push_back(now.body_px);
+      r.reason = "stalled in the target's cell: " + std::to_string(stalls) + " commands in a row did not move the body";
+      return r;
     }
     now = next;
     r.path.push_back(now.body_px);

@@ -338,3 +338,23 @@ TEST(GridPlanner, TheLargestGridSolvesInTwoSweeps) {
     EXPECT_EQ(e.parameter(), "planning.grid.m1");
   }
 }
+
+TEST(GridPlanner, UnblockingRestoresTheTransitionAndAStepOffTheGridIsNeverRecorded) {
+  planning::ImageGrid g;
+  g.x_max = g.y_max = 100;
+  g.m1 = g.m2 = 5;
+  planning::GridPlanner planner(g);
+  planner.setTarget(g.index(4, 0));
+  planner.solve();
+  const double before = planner.value(g.index(0, 0));
+  EXPECT_FALSE(planner.block(g.index(0, 0), planning::Action::kUp));  // off the grid: stays anyway
+  EXPECT_EQ(planner.blockedCount(), 0u);
+  EXPECT_TRUE(planner.block(g.index(2, 0), planning::Action::kRight));
+  planner.solve();
+  EXPECT_LT(planner.value(g.index(0, 0)), before);
+  EXPECT_TRUE(planner.unblock(g.index(2, 0), planning::Action::kRight));
+  EXPECT_FALSE(planner.unblock(g.index(2, 0), planning::Action::kRight));
+  planner.solve();
+  EXPECT_EQ(planner.value(g.index(0, 0)), before);
+  EXPECT_EQ(planner.blockedCount(), 0u);
+}

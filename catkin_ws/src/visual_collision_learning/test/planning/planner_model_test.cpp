@@ -81,6 +81,8 @@ TEST(PlannerModel, CorruptFilesAreRefusedWithWhatIsWrong) {
   expectLoadFails(path, "outside the grid");
   edited("action: up", "action: sideways");
   expectLoadFails(path, "unknown action");
+  edited("cell: 3, action: right", "cell: 9, action: right");  // column 9 of 10: right leaves the grid
+  expectLoadFails(path, "leaves the grid");
   edited("m1: 10", "m1: 1");
   expectLoadFails(path, "grid out of range");
   edited("format: vcl_planner_model", "format: vcl_jacobian_grid");

@@ -179,7 +179,42 @@ TEST(ReachLoop, ATransitionThatKeepsMissingItsCellIsSwitchedInsteadOfCyclingToMa
   EXPECT_EQ(r.missed, 1);
   EXPECT_EQ(r.blocked, 0);
   EXPECT_LT(r.steps, 20);
-  EXPECT_TRUE(planner.blocked(fiveByFive().index(1, 2), planning::Action::kRight));
+  EXPECT_FALSE(planner.blocked(fiveByFive().index(1, 2), planning::Action::kRight))
+      << "a switch for misses is kept for its goal only";
+  EXPECT_EQ(planner.blockedCount(), 0u);
   c.max_misses = 0;
   EXPECT_THROW(planning::reach(planner, uniformJacobian(), arm, arm.now(), {90, 50}, c), planning::ConfigError);
+}
+
+TEST(ReachLoop, StallsThatNothingCallsBlockedSwitchTheTransitionOrEndTheGoalInTheTargetsCell) {
+  // A wall nobody reports: the arm just does not move into it (blocked stays false), as with a collision learner
+  // that did not assess the commands. The transition is switched after max_misses stalls and the plan goes round.
+  class SilentWallArm : public FakeArm {
+   public:
+    SilentWallArm(const Eigen::Vector2d& start, std::function<bool(const Eigen::Vector2d&)> wall)
+        : FakeArm(start, std::move(wall)) {}
+    planning::ReachObservation move(const Eigen::Vector2d& dq) override {
+      planning::ReachObservation o = FakeArm::move(dq);
+      o.blocked = false;
+      return o;
+    }
+  };
+  planning::ReachConfig c;
+  c.max_steps = 100;
+  planning::GridPlanner planner(fiveByFive());
+  SilentWallArm arm({10, 10}, [](const Eigen::Vector2d& p) { return p.x() >= 40 && p.x() < 60 && p.y() < 60; });
+  const planning::ReachResult r = planning::reach(planner, uniformJacobian(), arm, arm.now(), {90, 10}, c);
+  ASSERT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.blocked, 0);
+  EXPECT_GE(r.missed, 1);
+  EXPECT_LT(r.steps, 40);
+
+  // In the target's own cell (x in [20, 40)), a silent wall at x = 30 between the body and the target: the goal ends
+  // with the reason after max_misses stalls, not at max_steps.
+  planning::GridPlanner again(fiveByFive());
+  SilentWallArm stuck_arm({22, 10}, [](const Eigen::Vector2d& p) { return p.x() >= 30; });
+  const planning::ReachResult stuck = planning::reach(again, uniformJacobian(), stuck_arm, stuck_arm.now(), {38, 10}, c);
+  EXPECT_FALSE(stuck.success);
+  EXPECT_EQ(stuck.steps, c.max_misses);
+  EXPECT_NE(stuck.reason.find("stalled"), std::string::npos) << stuck.reason;
 }

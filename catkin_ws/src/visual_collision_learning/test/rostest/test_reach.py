@@ -3,12 +3,12 @@
 import json
 import os
 import threading
-import time
 import unittest
 
 import actionlib
 import rospy
 import rostest
+from std_msgs.msg import String
 from visual_collision_learning.msg import ExperimentStatus, ReachAction, ReachActionResult, ReachGoal
 
 
@@ -46,24 +46,24 @@ class ReachTest(unittest.TestCase):
         self.assertEqual(len(by_phase.get('avoidance', [])), 2, 'avoidance: the demo and one trial')
         free, around = by_phase['reaching'][0], by_phase['avoidance'][0]
         self.assertTrue(free.success, 'the free demo failed: %s' % free.reason)
-        self.assertGreaterEqual(free.steps, free.shortest_steps)
         self.assertEqual(len(free.path), free.steps + 1)
         self.assertTrue(around.success, 'the demo with the box failed: %s' % around.reason)
-        # The same start and target: around the box is longer than straight there.
+        # The same start and target: around the box is longer than straight there, and the planner learnt the box.
         self.assertGreater(around.steps, free.steps, 'the avoidance demo did not go around: %d vs %d steps' %
                            (around.steps, free.steps))
+        self.assertGreaterEqual(around.blocked, 1, 'the avoidance demo switched no transition to the static model')
+        self.assertEqual(free.blocked, 0)
 
-        # The evaluator's blocks, from the same results and the ground truth.
-        deadline = time.time() + 20
-        while not os.path.exists(metrics_path) and time.time() < deadline:
-            time.sleep(0.2)
+        # The evaluator's blocks, from the same results and the ground truth (evaluation/written is latched).
+        written = rospy.wait_for_message('evaluation/written', String, timeout=30)
+        self.assertEqual(written.data, metrics_path)
         with open(metrics_path) as f:
             metrics = json.load(f)
         self.assertEqual(metrics['reaching']['trials'], 1)
         self.assertTrue(metrics['reaching']['demo']['success'])
         self.assertEqual(metrics['avoidance']['trials'], 1)
         self.assertTrue(metrics['avoidance']['demo']['success'])
-        self.assertIn('contacts', metrics['avoidance'])
+        self.assertGreaterEqual(metrics['avoidance']['demo']['contacts'], 1, 'the box was never touched: not in the way?')
         self.assertTrue(os.path.exists(os.path.join(results_dir, 'figures', 'reaching_camera.png')))
         self.assertTrue(os.path.exists(os.path.join(results_dir, 'models', 'planner.yml')))
 

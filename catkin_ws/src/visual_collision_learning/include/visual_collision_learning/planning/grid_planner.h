@@ -65,9 +65,12 @@ class GridPlanner {
   /// @throws std::out_of_range for a cell outside the grid.
   void setTarget(int cell);
   std::optional<int> target() const { return target_; }
-  /// From now on (cell, action) leaves the state as it is. Returns false when it already did.
-  /// @throws std::out_of_range for a cell outside the grid.
+  /// From now on (cell, action) leaves the state as it is. Returns false when it already did (a step off the grid
+  /// always does, and is not recorded). @throws std::out_of_range for a cell outside the grid.
   bool block(int cell, Action action);
+  /// (cell, action) leads to its neighbour again. Returns false when it was not blocked. Values are stale until the
+  /// next solve(). @throws std::out_of_range for a cell outside the grid.
+  bool unblock(int cell, Action action);
   bool blocked(int cell, Action action) const;
   std::size_t blockedCount() const { return blocked_count_; }
   /// The blocked transitions, as (cell, action) pairs in cell order.

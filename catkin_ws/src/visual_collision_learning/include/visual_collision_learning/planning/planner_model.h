@@ -43,7 +43,8 @@ struct PlannerModel {
 void savePlannerModel(const PlannerModel& model, const std::string& path);
 
 /// Reads a file written by savePlannerModel(), read-only. @throws PlannerModelFileError when it is missing, not
-/// this format or version, truncated, malformed, out of range (the grid, a cell, an action), or its checksum fails.
+/// this format or version, truncated, malformed, out of range (the grid, a cell, an action, a transition off the
+/// grid), or its checksum fails.
 PlannerModel loadPlannerModel(const std::string& path);
 
 }  // namespace planning

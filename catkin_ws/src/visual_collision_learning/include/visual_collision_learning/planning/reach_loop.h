@@ -39,6 +39,9 @@ struct ReachConfig {
   /// as well (the arm cannot make it as planned, e.g. at a joint limit: it slides instead of stopping), so that no
   /// cycle of such moves runs to max_steps; in [1, 1000].
   int max_misses = 3;
+  /// A command that moved the body less than this is a stall [px], > 0: max_misses of them in a row switch the
+  /// transition tried even when nothing said blocked, and in the target's cell end the goal.
+  double still_px = 1.5;
   ControllerConfig controller;
 
   /// Throws ConfigError naming the first field out of range ("planning.reach.<field>", "planning.controller.<field>").
@@ -65,10 +68,12 @@ struct ReachResult {
 /// action of `planner` gives the neighbour cell; controlStep() turns the step to its centre into dq; after each
 /// command the observation gives the new state. When a command leaves the body in its cell and the observation
 /// says blocked, that (cell, action) is switched to the static model and value iteration runs again, so the plan
-/// goes around; so is one that max_misses times took the body to another cell of no higher value. Ends with success within goal_threshold_px of the target, or with a reason: the target or the body
+/// goes around; so is one that max_misses times took the body to another cell of no higher value, or that max_misses
+/// commands in a row left where it was (still_px). Ends with success within goal_threshold_px of the target, or with a reason: the target or the body
 /// outside the grid, no body, an unreachable target, no valid Jacobian, max_steps, the arm's own error, or
 /// `cancelled` returning true before a command (an action's preempt).
-/// `planner` keeps what was learnt (its blocked transitions) for the next goal.
+/// `planner` keeps what was learnt (its blocked transitions) for the next goal; the switches for misses and stalls
+/// (max_misses) last for this goal only.
 /// @throws ConfigError when `config` is out of range.
 ReachResult reach(GridPlanner& planner, const jacobian::JacobianGrid& jacobians, ReachArm& arm,
                   const ReachObservation& start, const Eigen::Vector2d& target_px, const ReachConfig& config,
