@@ -51,6 +51,7 @@ ReachResult reach(GridPlanner& planner, const jacobian::JacobianGrid& jacobians,
     }
   } soft{planner, {}};
   std::vector<int> misses(static_cast<std::size_t>(grid.cellCount() * kActionCount), 0);
+  std::vector<std::pair<int, Action>> earlier = planner.blockedTransitions();  // learnt by earlier goals
   int stalls = 0;  // commands in a row that left the body where it was
   ReachObservation now = start;
   r.path.push_back(now.body_px);
@@ -76,6 +77,15 @@ ReachResult reach(GridPlanner& planner, const jacobian::JacobianGrid& jacobians,
     // The step goes to the next cell's centre, or to the target itself in or into the target's cell: aiming at
     // the centre there would cost one more step for nothing.
     std::optional<Action> action = planner.greedy(*cell);
+    if (!action && *cell != *goal && !earlier.empty()) {
+      // What earlier goals learnt leaves no way: a cell is blocked as a whole though its contact was at one side
+      // of it. Forget that once and learn again on the way; what is met again is switched again.
+      for (const auto& [c, a] : earlier) planner.unblock(c, a);
+      earlier.clear();
+      ++r.forgotten;
+      planner.solve();
+      action = planner.greedy(*cell);
+    }
     if (!action && *cell != *goal) {
       r.reason = "the target cannot be reached: every way there is blocked";
       return r;

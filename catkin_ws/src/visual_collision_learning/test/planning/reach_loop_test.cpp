@@ -218,3 +218,37 @@ TEST(ReachLoop, StallsThatNothingCallsBlockedSwitchTheTransitionOrEndTheGoalInTh
   EXPECT_EQ(stuck.steps, c.max_misses);
   EXPECT_NE(stuck.reason.find("stalled"), std::string::npos) << stuck.reason;
 }
+
+TEST(ReachLoop, WhatEarlierGoalsLearntIsForgottenOnceWhenItLeavesNoWay) {
+  // Earlier goals switched every way into the target's column; the arm can in fact go straight there.
+  planning::GridPlanner planner(fiveByFive());
+  const planning::ImageGrid g = fiveByFive();
+  for (int j = 0; j < 5; ++j) {
+    planner.block(g.index(3, j), planning::Action::kRight);
+    if (j > 0) planner.block(g.index(4, j), planning::Action::kUp);
+    if (j < 4) planner.block(g.index(4, j), planning::Action::kDown);
+  }
+  FakeArm arm({10, 10}, noWall);
+  const planning::ReachResult r = planning::reach(planner, uniformJacobian(), arm, arm.now(), {90, 10}, {});
+  ASSERT_TRUE(r.success) << r.reason;
+  EXPECT_EQ(r.forgotten, 1);
+  EXPECT_EQ(planner.blockedCount(), 0u);  // nothing was met again
+
+  // A real enclosure is met again after forgetting, and the goal ends with the reason.
+  auto ring = [](const Eigen::Vector2d& p) {
+    const bool inner = p.x() >= 40 && p.x() < 60 && p.y() >= 40 && p.y() < 60;
+    const bool outer = p.x() >= 25 && p.x() < 75 && p.y() >= 25 && p.y() < 75;
+    return outer && !inner;
+  };
+  planning::GridPlanner enclosed(fiveByFive());
+  FakeArm first({10, 10}, ring);
+  planning::ReachConfig c;
+  c.max_steps = 500;
+  EXPECT_FALSE(planning::reach(enclosed, uniformJacobian(), first, first.now(), {50, 50}, c).success);
+  FakeArm second({10, 10}, ring);
+  const planning::ReachResult again = planning::reach(enclosed, uniformJacobian(), second, second.now(), {50, 50}, c);
+  EXPECT_FALSE(again.success);
+  EXPECT_EQ(again.forgotten, 1);
+  EXPECT_NE(again.reason.find("cannot be reached"), std::string::npos) << again.reason;
+  EXPECT_LT(again.steps, 500);
+}

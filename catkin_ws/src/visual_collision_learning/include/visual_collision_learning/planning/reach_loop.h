@@ -61,6 +61,7 @@ struct ReachResult {
   std::vector<Eigen::Vector2d> path;   ///< body positions, the start first [px]
   int blocked = 0;                     ///< commands after which the transition tried was switched to Eq. 6
   int missed = 0;                      ///< transitions switched after max_misses commands that made no progress
+  int forgotten = 0;                   ///< 1 when what earlier goals learnt left no way and was forgotten
   std::string reason;                  ///< why not, on failure
 };
 
@@ -73,7 +74,9 @@ struct ReachResult {
 /// outside the grid, no body, an unreachable target, no valid Jacobian, max_steps, the arm's own error, or
 /// `cancelled` returning true before a command (an action's preempt).
 /// `planner` keeps what was learnt (its blocked transitions) for the next goal; the switches for misses and stalls
-/// (max_misses) last for this goal only.
+/// (max_misses) last for this goal only. When what earlier goals learnt leaves no way to the target, it is forgotten
+/// once and the goal goes on (a cell is switched as a whole though its contact was at one side of it); the target is
+/// unreachable only by what this goal met.
 /// @throws ConfigError when `config` is out of range.
 ReachResult reach(GridPlanner& planner, const jacobian::JacobianGrid& jacobians, ReachArm& arm,
                   const ReachObservation& start, const Eigen::Vector2d& target_px, const ReachConfig& config,
