@@ -7,14 +7,11 @@
 
 #include "visual_collision_learning/ExperimentStatus.h"
 #include "visual_collision_learning/ReachAction.h"
-#include "visual_collision_learning/planning/reach_drawing.h"
 
 #include <actionlib/server/simple_action_server.h>
-#include <cv_bridge/cv_bridge.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
-#include <sensor_msgs/image_encodings.h>
 
 #include <memory>
 #include <mutex>
@@ -184,23 +181,17 @@ void GridPlannerNodelet::save() {
 
 void GridPlannerNodelet::publish(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& target, bool done,
                                  bool success) {
-  sensor_msgs::ImageConstPtr image;
-  sensor_msgs::CameraInfoConstPtr info;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    image = image_;
-    info = info_;
-  }
+  std::unique_lock<std::mutex> lock(mutex_);
+  const sensor_msgs::ImageConstPtr image = image_;
+  const sensor_msgs::CameraInfoConstPtr info = info_;
+  lock.unlock();
   path_pub_.publish(ImagePathConstPtr(toPathMessage(path, target, done, success, info ? info->header.frame_id : "")));
   if (info) markers_pub_.publish(visualization_msgs::MarkerArrayConstPtr(plannerMarkers(*planner_, path, target, *info)));
   if (!image || debug_pub_.getNumSubscribers() == 0) return;
-  try {  // a picture never ends a goal (a real camera's encoding, say)
-    planning::ReachDrawing drawing{path, target, arm_->collisionFeatures()};
-    const cv::Mat out = planning::drawReach(cv_bridge::toCvShare(image, sensor_msgs::image_encodings::RGB8)->image, *planner_, drawing);
-    debug_pub_.publish(cv_bridge::CvImage(image->header, sensor_msgs::image_encodings::RGB8, out).toImageMsg());
-  } catch (const std::exception& e) {
-    NODELET_ERROR_THROTTLE(5.0, "no planner/debug_image: %s", e.what());
-  }
+  std::string why;  // a picture never ends a goal (a real camera's encoding, say)
+  const sensor_msgs::ImageConstPtr out = toDebugImage(*image, *planner_, {path, target, arm_->collisionFeatures()}, why);
+  if (out) debug_pub_.publish(out);
+  else NODELET_ERROR_THROTTLE(5.0, "no planner/debug_image: %s", why.c_str());
 }
 
 }  // namespace visual_collision_learning

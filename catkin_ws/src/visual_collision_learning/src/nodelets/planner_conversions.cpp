@@ -5,6 +5,9 @@
 #include "visual_collision_learning/MotorCommand.h"
 #include "visual_collision_learning/planning/planner_model.h"
 
+#include <cv_bridge/cv_bridge.h>
+#include <sensor_msgs/image_encodings.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -203,6 +206,18 @@ ImagePathPtr toPathMessage(const std::vector<Eigen::Vector2d>& path, const Eigen
   m->done = done;
   m->success = success;
   return m;
+}
+
+sensor_msgs::ImageConstPtr toDebugImage(const sensor_msgs::Image& image, const planning::GridPlanner& planner,
+                                        const planning::ReachDrawing& drawing, std::string& why) {
+  try {
+    const cv_bridge::CvImageConstPtr rgb = cv_bridge::toCvCopy(image, sensor_msgs::image_encodings::RGB8);
+    return cv_bridge::CvImage(image.header, sensor_msgs::image_encodings::RGB8, planning::drawReach(rgb->image, planner, drawing))
+        .toImageMsg();
+  } catch (const std::exception& e) {
+    why = e.what();
+    return nullptr;
+  }
 }
 
 visualization_msgs::MarkerArrayPtr plannerMarkers(const planning::GridPlanner& planner,

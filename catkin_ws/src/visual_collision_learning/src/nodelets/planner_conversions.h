@@ -8,10 +8,12 @@
 #include "visual_collision_learning/ImagePath.h"
 #include "visual_collision_learning/ReachAction.h"
 #include "visual_collision_learning/jacobian/jacobian_grid.h"
+#include "visual_collision_learning/planning/reach_drawing.h"
 #include "visual_collision_learning/planning/reach_loop.h"
 
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <atomic>
@@ -91,6 +93,10 @@ void toResultMessage(const planning::ReachResult& result, ReachResult& msg);
 /// planner/path: the body positions of the goal so far and its target [px].
 ImagePathPtr toPathMessage(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& target, bool done,
                            bool success, const std::string& frame_id);
+
+/// planner/debug_image: planning::drawReach on `image` (rgb8); nullptr with `why` when it cannot be drawn.
+sensor_msgs::ImageConstPtr toDebugImage(const sensor_msgs::Image& image, const planning::GridPlanner& planner,
+                                        const planning::ReachDrawing& drawing, std::string& why);
 
 /// rviz markers on the image plane 1 m in front of the camera of `info` (as the Jacobian estimator's): the grid's
 /// cells coloured by value (ns "value": red far, green near the target), the greedy action per cell ("policy"),
