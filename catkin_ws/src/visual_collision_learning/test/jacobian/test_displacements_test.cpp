@@ -58,3 +58,14 @@ TEST(TestDisplacements, NodeTestsTurnInwardAtTheJointLimits) {
   EXPECT_THROW(jac::nodeTestDisplacements(spec, 11, 0, d1, d2), std::out_of_range);
   EXPECT_THROW(jac::nodeTestDisplacements(spec, 0, 0, 0.0, d2), std::invalid_argument);
 }
+
+TEST(TestDisplacements, ATestSizeRoundedUpInItsSeventhDigitStillReachesTheLimitsNode) {
+  // config/experiment.yaml writes 5 and 10 deg as 0.0872665 and 0.1745329 rad: the +tests of the nodes next to the
+  // upper limits overshoot them by ~4e-8 rad, which must not turn them into half-size tests inward.
+  const jac::JacobianGridSpec spec;
+  const auto tests = jac::nodeTestDisplacements(spec, 9, 9, 0.0872665, 0.1745329);
+  EXPECT_EQ(tests[0], Eigen::Vector2d(0.0872665, 0.0));
+  EXPECT_EQ(tests[2], Eigen::Vector2d(0.0, 0.1745329));
+  // A real overshoot still turns inward.
+  EXPECT_EQ(jac::nodeTestDisplacements(spec, 9, 9, 0.0873, 0.1745329)[0], Eigen::Vector2d(-0.0873 / 2, 0.0));
+}
