@@ -162,6 +162,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/jacobian_sweep.test)
   add_rostest(test/rostest/collision_learning.test)
   add_rostest(test/rostest/reach.test)
+  add_rostest(test/rostest/feature_burst.test)
 
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
 endif()

@@ -43,6 +43,7 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
 
+  <test_depend>python3-numpy</test_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>

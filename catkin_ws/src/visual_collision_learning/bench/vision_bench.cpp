@@ -1,4 +1,4 @@
-// Vision figures for the notes: SIFT, each matcher, mean shift, the whole body detector and the body model's
+// Vision figures for the notes: SIFT at full and half resolution, alone and on a worker pool, each matcher, mean shift, the whole body detector and the body model's
 // single-frame localization on a synthetic 640x480 textured frame pair (a textured rectangle moved by (6, 4) px over a textured
 // background, ~2000+ keypoints per frame). Run with `make bench`.
 #include "visual_collision_learning/vision/body_detector.h"
@@ -7,12 +7,16 @@
 #include "visual_collision_learning/vision/mean_shift.h"
 #include "visual_collision_learning/vision/motion_point.h"
 #include "visual_collision_learning/vision/sift_extractor.h"
+#include "visual_collision_learning/vision/sift_worker_pool.h"
 #include "../test/support/synthetic_texture.h"
 
 #include <benchmark/benchmark.h>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <atomic>
+#include <ctime>
 #include <sstream>
 
 namespace vision = visual_collision_learning::vision;
@@ -49,16 +53,73 @@ void setCounters(benchmark::State& state) {
   state.counters["kp_after"] = static_cast<double>(fixture().after.size());
 }
 
+/// Argument: image_scale [%]. One frame at a time, OpenCV's own (TBB) threads as configured by default.
 void BM_SiftDetectAndCompute(benchmark::State& state) {
-  vision::SiftExtractor sift;
+  vision::SiftParams params;
+  params.image_scale = 0.01 * static_cast<double>(state.range(0));
+  vision::SiftExtractor sift(params);
   const cv::Mat& image = fixture().after_image;
+  std::size_t keypoints = 0;
+  double sift_ms = 0.0;
   for (auto _ : state) {
-    vision::FeatureSet f = sift.extract(image);
+    double ms = 0.0;
+    vision::FeatureSet f = sift.extract(image, &ms);
+    sift_ms += ms;
+    keypoints = f.size();
     benchmark::DoNotOptimize(f.keypoints.data());
   }
+  state.SetLabel("image_scale " + std::to_string(params.image_scale).substr(0, 4));
+  state.counters["keypoints"] = static_cast<double>(keypoints);
+  state.counters["sift_ms"] = sift_ms / static_cast<double>(state.iterations());
   setCounters(state);
 }
-BENCHMARK(BM_SiftDetectAndCompute)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SiftDetectAndCompute)->Arg(100)->Arg(50)->Unit(benchmark::kMillisecond);
+
+/// The SIFT floor with every worker busy: a batch of 8 frames through a SiftWorkerPool, results in order.
+/// Arguments: workers, image_scale [%], OpenCV threads (0: OpenCV's default, else cv::setNumThreads for the run).
+void BM_SiftWorkerPool(benchmark::State& state) {
+  constexpr int kBatch = 8;
+  const Fixture& frames_in = fixture();  // built before any timing, with OpenCV's default threads
+  const int opencv_threads = static_cast<int>(state.range(2));
+  if (opencv_threads > 0) cv::setNumThreads(opencv_threads);
+  vision::SiftWorkerPoolConfig config;
+  config.workers = static_cast<int>(state.range(0));
+  config.sift.image_scale = 0.01 * static_cast<double>(state.range(1));
+  std::atomic<std::size_t> keypoints{0};
+  double cpu_ms = 0.0;
+  {
+    vision::SiftWorkerPool pool(config, [&](vision::SiftResult&& r) { keypoints += r.features.size(); });
+    const std::clock_t cpu_start = std::clock();  // the whole process: workers, OpenCV's threads and their spinning
+    for (auto _ : state) {
+      for (int i = 0; i < kBatch; ++i) {
+        pool.submit(vision::SiftJob{i % 2 == 0 ? frames_in.before_image : frames_in.after_image, i});
+      }
+      pool.waitIdle();
+    }
+    cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  }
+  if (opencv_threads > 0) cv::setNumThreads(-1);  // back to OpenCV's default
+  const double frames = static_cast<double>(kBatch) * static_cast<double>(state.iterations());
+  state.SetLabel(std::to_string(config.workers) + " workers, image_scale " +
+                 std::to_string(config.sift.image_scale).substr(0, 4) + ", OpenCV threads " +
+                 (opencv_threads > 0 ? std::to_string(opencv_threads) : "default"));
+  state.counters["frames_per_s"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
+  state.counters["keypoints"] = static_cast<double>(keypoints.load()) / frames;
+  state.counters["cpu_ms_per_frame"] = cpu_ms / frames;  // what a frame costs when the cores are the limit
+}
+BENCHMARK(BM_SiftWorkerPool)
+    ->Args({1, 100, 0})
+    ->Args({1, 100, 1})
+    ->Args({2, 100, 0})
+    ->Args({2, 100, 1})
+    ->Args({2, 100, 2})
+    ->Args({1, 50, 0})
+    ->Args({1, 50, 1})
+    ->Args({2, 50, 0})
+    ->Args({2, 50, 1})
+    ->Args({2, 50, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 /// Arguments: strategy index (plain, ratio, mutual, ratio_mutual), search radius [px] (0 = whole frame).
 void BM_Match(benchmark::State& state) {

@@ -86,6 +86,11 @@ feature_extractor:
   sigma: 1.6
   nfeatures: 0
   roi: []
+  image_scale: 1.0            # SIFT on the image resized by this, in (0, 1]; 0.5: ~1/4 of the time (OpenCV doubles the
+                              # input first) and drops the smallest keypoints; keypoints stay in full-res pixels
+  workers: 2                  # frames SIFTed at once, each on its own thread (0: all cores); published in order
+  max_pending: 0              # frames the workers hold (queued, running, waiting for an earlier one); a frame beyond
+                              # waits in the image queue (10), none is dropped; 0: 2 * workers + 2
 
 body_detector:
   matching:                   # the default: ratio test + mutual check within a bounded radius, then a guided pass

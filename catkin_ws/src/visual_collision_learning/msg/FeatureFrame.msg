@@ -7,3 +7,4 @@ uint32 descriptor_size      # 128 for SIFT
 float32[] descriptors       # row-major, keypoints.size() x descriptor_size
 float64 processing_ms      # SIFT and conversion time of this frame
 float64 sift_ms            # of which OpenCV's bare detectAndCompute
+uint32 workers             # SIFT workers of the extractor: how many frames it SIFTs at once at most

@@ -4,8 +4,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
-
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -22,6 +23,8 @@ void SiftParams::validate() const {
   if (!(edge_threshold > 1.0 && edge_threshold < 1e6))
     throw ConfigError("sift.edge_threshold", mustBe("in (1, 1e6)", edge_threshold));
   if (!(sigma > 0.0 && sigma <= 10.0)) throw ConfigError("sift.sigma", mustBe("in (0, 10]", sigma));
+  if (!(std::isfinite(image_scale) && image_scale > 0.0 && image_scale <= 1.0))
+    throw ConfigError("sift.image_scale", mustBe("finite, in (0, 1]", image_scale));
   if (roi.width < 0 || roi.height < 0 || roi.x < 0 || roi.y < 0) {
     std::ostringstream s;
     s << "must have x, y, width, height >= 0, got " << roi;
@@ -63,6 +66,18 @@ FeatureSet SiftExtractor::extract(const cv::Mat& image, double* detect_compute_m
   } else {
     gray = view;
   }
+  // OpenCV 4.6's SIFT always doubles its input first (octave -1), so on a half-resolution image it costs about a
+  // quarter and loses only the smallest, least repeatable keypoints; coordinates are mapped back to full resolution.
+  const double scale = params_.image_scale;
+  double to_full_x = 1.0, to_full_y = 1.0;  // the resize factors actually applied (scale up to rounding), inverted
+  if (scale < 1.0) {
+    const cv::Size size(std::max(1, cvRound(gray.cols * scale)), std::max(1, cvRound(gray.rows * scale)));
+    cv::Mat small;
+    cv::resize(gray, small, size, 0, 0, cv::INTER_AREA);
+    to_full_x = static_cast<double>(gray.cols) / small.cols;
+    to_full_y = static_cast<double>(gray.rows) / small.rows;
+    gray = small;
+  }
 
   std::vector<cv::KeyPoint> cv_keypoints;
   FeatureSet out;
@@ -73,6 +88,15 @@ FeatureSet SiftExtractor::extract(const cv::Mat& image, double* detect_compute_m
   }
   out.keypoints = fromCvKeypoints(cv_keypoints);
   for (Keypoint& k : out.keypoints) {
+    if (scale < 1.0) {
+      // Not just x / scale: OpenCV 4.6's SIFT reports positions 0.25 px right of and below pixel centres (it halves
+      // the coordinates found on its bilinearly doubled image), at either resolution. Undoing that bias, resizing
+      // pixel centres ((x + 0.5) * r - 0.5) and applying it again makes half- and full-resolution positions agree
+      // (without this, half-resolution keypoints sit (-0.25, -0.25) px off the full-resolution ones on average).
+      k.x = static_cast<float>((k.x + 0.25) * to_full_x - 0.25);
+      k.y = static_cast<float>((k.y + 0.25) * to_full_y - 0.25);
+      k.size = static_cast<float>(k.size / scale);
+    }
     k.x += static_cast<float>(roi.x);
     k.y += static_cast<float>(roi.y);
   }

@@ -1,10 +1,13 @@
 #include "visual_collision_learning/vision/sift_extractor.h"
 
 #include "visual_collision_learning/vision/config_error.h"
+#include "../support/synthetic_texture.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
+#include <limits>
 #include <string>
 
 namespace vision = visual_collision_learning::vision;
@@ -71,6 +74,16 @@ TEST(SiftExtractor, ParamsOutOfRangeNameTheParameter) {
   p = vision::SiftParams();
   p.sigma = 0.0;
   EXPECT_EQ(configErrorParameter(p), "sift.sigma");
+  for (const double scale : {0.0, -0.5, 1.01, std::numeric_limits<double>::quiet_NaN(),
+                             std::numeric_limits<double>::infinity()}) {
+    p = vision::SiftParams();
+    p.image_scale = scale;
+    EXPECT_EQ(configErrorParameter(p), "sift.image_scale") << scale;
+  }
+  p.image_scale = 1.0;
+  EXPECT_EQ(configErrorParameter(p), "");
+  p.image_scale = 0.25;
+  EXPECT_EQ(configErrorParameter(p), "");
   p = vision::SiftParams();
   p.roi = cv::Rect(-1, 0, 10, 10);
   EXPECT_EQ(configErrorParameter(p), "sift.roi");
@@ -151,6 +164,104 @@ TEST(SiftExtractor, RoiOutsideTheImageThrowsNamingTheRoi) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("sift.roi"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+
+/// The offset from (x, y) to the nearest keypoint of `set` [px].
+cv::Point2d toNearest(const vision::FeatureSet& set, float x, float y) {
+  cv::Point2d best(std::numeric_limits<double>::infinity(), 0.0);
+  for (const vision::Keypoint& k : set.keypoints) {
+    const cv::Point2d d(double{k.x} - x, double{k.y} - y);
+    if (cv::norm(d) < cv::norm(best)) best = d;
+  }
+  return best;
+}
+
+double nearest(const vision::FeatureSet& set, float x, float y) { return cv::norm(toNearest(set, x, y)); }
+
+}  // namespace
+
+TEST(SiftExtractor, HalfResolutionKeypointsLieWhereFullResolutionOnesAre) {
+  using visual_collision_learning::test_support::syntheticTexture;
+  const cv::Mat image = syntheticTexture(cv::Size(640, 480), 2024);
+  vision::SiftExtractor full;
+  vision::SiftParams half_params;
+  half_params.image_scale = 0.5;
+  vision::SiftExtractor half(half_params);
+  const vision::FeatureSet f = full.extract(image);
+  const vision::FeatureSet h = half.extract(image);
+  ASSERT_GT(h.size(), 300u);
+  EXPECT_LT(h.size(), f.size()) << "the smallest keypoints are gone";
+  EXPECT_EQ(h.validationError(), "");
+  std::size_t close = 0;
+  cv::Point2d offset_sum(0.0, 0.0);
+  double min_size = std::numeric_limits<double>::infinity();
+  for (const vision::Keypoint& k : h.keypoints) {
+    EXPECT_GE(k.x, 0.0f);
+    EXPECT_LT(k.x, 640.0f);
+    EXPECT_GE(k.y, 0.0f);
+    EXPECT_LT(k.y, 480.0f);
+    const cv::Point2d d = toNearest(f, k.x, k.y);
+    if (cv::norm(d) <= 1.5) {
+      ++close;
+      offset_sum += d;
+    }
+    min_size = std::min(min_size, static_cast<double>(k.size));
+  }
+  EXPECT_GT(static_cast<double>(close), 0.8 * static_cast<double>(h.size()))
+      << close << " of " << h.size() << " half-resolution keypoints within 1.5 px of a full-resolution one";
+  // No systematic offset: mapping x / scale alone would leave (0.25, 0.25) px (OpenCV's SIFT positions are biased).
+  const cv::Point2d mean_offset = offset_sum / static_cast<double>(close);
+  EXPECT_NEAR(mean_offset.x, 0.0, 0.08);
+  EXPECT_NEAR(mean_offset.y, 0.0, 0.08);
+  // Sizes are full-resolution diameters: the smallest SIFT keypoint at half resolution is twice the full one's.
+  double full_min_size = std::numeric_limits<double>::infinity();
+  for (const vision::Keypoint& k : f.keypoints) full_min_size = std::min(full_min_size, static_cast<double>(k.size));
+  EXPECT_NEAR(min_size / full_min_size, 2.0, 0.3);
+}
+
+TEST(SiftExtractor, HalfResolutionWithRoiIsTheCropAtHalfResolutionShifted) {
+  using visual_collision_learning::test_support::syntheticTexture;
+  const cv::Mat image = syntheticTexture(cv::Size(640, 480), 31);
+  const cv::Rect roi(120, 90, 400, 300);
+  vision::SiftParams params;
+  params.image_scale = 0.5;
+  vision::SiftExtractor plain(params);
+  params.roi = roi;
+  vision::SiftExtractor with_roi(params);
+  const vision::FeatureSet inside = with_roi.extract(image);
+  const vision::FeatureSet cropped = plain.extract(image(roi).clone());
+  ASSERT_GT(inside.size(), 50u);
+  ASSERT_EQ(inside.size(), cropped.size());
+  for (std::size_t i = 0; i < inside.size(); ++i) {
+    EXPECT_FLOAT_EQ(inside.keypoints[i].x, cropped.keypoints[i].x + 120.0f);
+    EXPECT_FLOAT_EQ(inside.keypoints[i].y, cropped.keypoints[i].y + 90.0f);
+    EXPECT_TRUE(cv::Rect2f(roi).contains(cv::Point2f(inside.keypoints[i].x, inside.keypoints[i].y)));
+  }
+  vision::SiftExtractor full_roi([&] {
+    vision::SiftParams p;
+    p.roi = roi;
+    return p;
+  }());
+  const vision::FeatureSet f = full_roi.extract(image);
+  std::size_t close = 0;
+  for (const vision::Keypoint& k : inside.keypoints) close += nearest(f, k.x, k.y) <= 1.5 ? 1 : 0;
+  EXPECT_GT(static_cast<double>(close), 0.8 * static_cast<double>(inside.size())) << close << " of " << inside.size();
+}
+
+TEST(SiftExtractor, OddSizedImageAtAScaleKeepsKeypointsInside) {
+  using visual_collision_learning::test_support::syntheticTexture;
+  const cv::Mat image = syntheticTexture(cv::Size(333, 251), 17);
+  vision::SiftParams params;
+  params.image_scale = 0.3;
+  vision::SiftExtractor extractor(params);
+  const vision::FeatureSet f = extractor.extract(image);
+  ASSERT_GT(f.size(), 5u);
+  for (const vision::Keypoint& k : f.keypoints) {
+    EXPECT_TRUE(cv::Rect2f(0, 0, 333, 251).contains(cv::Point2f(k.x, k.y))) << k.x << ", " << k.y;
+  }
+  EXPECT_NO_THROW(extractor.extract(cv::Mat(1, 1, CV_8UC1, cv::Scalar(7)))) << "a 1 x 1 image stays 1 x 1";
 }
 
 TEST(FeatureSet, ConvertsToAndFromOpenCvKeypoints) {

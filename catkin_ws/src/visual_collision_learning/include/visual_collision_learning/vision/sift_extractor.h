@@ -15,6 +15,10 @@ struct SiftParams {
   double contrast_threshold = 0.04;  ///< DoG contrast threshold (OpenCV divides it by n_octave_layers); in (0, 1)
   double edge_threshold = 10.0;      ///< principal-curvature ratio limit; > 1
   double sigma = 1.6;                ///< Gaussian sigma of octave 0 [pixels]; in (0, 10]
+  /// Factor the (ROI) image is resized by before detection; finite, in (0, 1]; 1 = full resolution. OpenCV's
+  /// SIFT doubles its input first, so 0.5 costs about a quarter of full resolution and drops the smallest,
+  /// least repeatable keypoints. Keypoints are still returned in full-image coordinates.
+  double image_scale = 1.0;
   /// Detect only inside this rectangle [pixels]; an empty rectangle (the default) means the whole image.
   /// It must lie inside the image (checked per frame). Returned coordinates are full-image coordinates.
   cv::Rect roi;
@@ -34,7 +38,10 @@ class SiftExtractor {
   /// @param image 8-bit mono (CV_8UC1), RGB (CV_8UC3, channel order R, G, B as in sensor_msgs rgb8) or
   ///        RGBA (CV_8UC4).
   /// @return keypoints in full-image coordinates [pixels] and an N x 128 CV_32F descriptor matrix
-  ///         (0 x 128 when nothing is found).
+  ///         (0 x 128 when nothing is found). With image_scale s < 1, size is the one found on the resized
+  ///         image divided by s, x and y are mapped back as pixel centres by the resize factor actually used
+  ///         (s up to rounding), so that they agree with full-resolution positions; `octave` stays the octave
+  ///         word of the resized image.
   /// @throws std::invalid_argument when the image is empty, of an unsupported type, or when the ROI does
   ///         not lie inside it; the message says which.
   /// `detect_compute_ms`, if given, receives the time of OpenCV's bare detectAndCompute alone [ms]: the
