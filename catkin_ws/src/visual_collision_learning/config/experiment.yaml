@@ -4,6 +4,10 @@
 experiment_driver:
   seed: 1                     # every random draw of the run follows from it; written to metrics.json
   step_timeout: 10.0
+  # The open-loop phases (body acquisition, the Jacobian sweep, the collision test sets) send their next command
+  # before the learners answer the last, at most this many unobserved: the simulator, both SIFT workers and the
+  # learners then work at once. 1: wait for each, as the closed-loop ones (learning at the box, reaching) always do.
+  commands_in_flight: 4
   body_acquisition:           # paper Sec. 4.2: P random postures, one small random command at each
     poses: 116
     min_step: 0.0349          # 2 deg
@@ -11,6 +15,7 @@ experiment_driver:
     body_timeout: 10.0
   jacobian_learning:          # paper Sec. 4.2: four tests at each node of the estimator's grid, then held-out commands
     dq: [0.0872665, 0.1745329]  # the tests: +-5 deg on q1, +-10 deg on q2
+    chained: true             # the tests as a tour of the grid, each ending on the next node (false: a move before each)
     held_out: 40              # random postures, one small command each, never learned from
     sequence: 40              # chained small commands from one posture: x(t) + J dq against the next body
     held_out_step: [0.0349, 0.0873]  # |dq| of both [rad] (2..5 deg)

@@ -43,6 +43,16 @@ class ParamSection : public experiment::ConfigSource {
     return v;
   }
   using ConfigSource::numbers;
+  bool flag(const std::string& key) override {
+    if (!reader_.has(key)) throw ConfigError(fullName(key), "required, but missing (config/experiment.yaml)");
+    bool b = false;
+    try {
+      reader_.get(key, b);
+    } catch (const ParamError&) {
+      return ConfigSource::flag(key);
+    }
+    return b;
+  }
   void rejectUnknown() const { reader_.rejectUnknown(); }
 
  private:
@@ -76,6 +86,7 @@ class ExperimentDriverNodelet : public nodelet::Nodelet {
   // Processing state
   std::vector<experiment::PlannedPhase> phases_;
   std::uint32_t seed_ = 1;
+  std::uint32_t commands_in_flight_ = 1;
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
@@ -99,6 +110,10 @@ void ExperimentDriverNodelet::onInit() {
     names = experiment::parsePhaseList(phases);
     p.get("step_timeout", step_timeout);
     if (!(step_timeout > 0)) throw ParamError(p.fullName("step_timeout") + ": must be > 0 s");
+    int in_flight = 1;
+    p.get("commands_in_flight", in_flight);
+    if (in_flight < 1 || in_flight > 8) throw ParamError(p.fullName("commands_in_flight") + ": must be in [1, 8] (the topics queue 10)");
+    commands_in_flight_ = static_cast<std::uint32_t>(in_flight);
     tracked_topic = readBodyTopic(p);  // the body the learners follow: the Jacobian sweep waits for it
     // The arm's joint limits: the scene's, for the simulator. The learners never get the scene.
     ParamReader scene_params = p.child("scene");
@@ -145,7 +160,7 @@ void ExperimentDriverNodelet::run() {
   try {
     warmUp();
     experiment::ScenePort* scene = scene_->available() ? scene_.get() : nullptr;
-    experiment::PhaseContext context{*arm_, *perception_, scene, *progress_, seed_, reach_.get()};
+    experiment::PhaseContext context{*arm_, *perception_, scene, *progress_, seed_, reach_.get(), commands_in_flight_};
     experiment::runPhases(phases_, context);
     progress_->finish(false);
     NODELET_INFO("experiment done: %zu phase(s)", phases_.size());

@@ -50,6 +50,7 @@ class FakePerception : public PerceptionPort {
  public:
   std::optional<BodySighting> body(std::uint32_t id, double /*timeout_s*/) override {
     asked.push_back(id);
+    if (arm) sent_when_asked.push_back(arm->sent.size());
     for (std::uint32_t m : missing) {
       if (m == id) return std::nullopt;
     }
@@ -66,12 +67,16 @@ class FakePerception : public PerceptionPort {
   }
   std::optional<CollisionSighting> collision(std::uint32_t id, double /*timeout_s*/) override {
     collisions_asked.push_back(id);
+    if (arm) sent_when_asked.push_back(arm->sent.size());
     CollisionSighting c;
     c.id = id;
     return c;
   }
   void setCollisionLearning(bool enabled) override { learning.push_back(enabled); }
   std::vector<std::uint32_t> asked, missing, collisions_asked;
+  /// With `arm` set: the commands sent when each observation (body or collision) was asked for.
+  const FakeArm* arm = nullptr;
+  std::vector<std::size_t> sent_when_asked;
   std::vector<bool> learning;
   bool has_grid = true;
   jacobian::JacobianGridSpec grid;

@@ -124,7 +124,9 @@ TEST(JacobianLearningPhase, VisitsTheAnnouncedGridsNodesWithTheJacobianModulesTe
   Rig rig;
   rig.perception.grid.n1 = 3;
   rig.perception.grid.n2 = 3;  // over the paper's range: nodes every 25 and 50 deg
-  ex::JacobianLearningPhase(jacobianConfig(2, 3)).run(rig.context);
+  ex::JacobianLearningPhase::Config config = jacobianConfig(2, 3);
+  config.chained = false;  // the paper's procedure as written
+  ex::JacobianLearningPhase(config).run(rig.context);
   // 9 nodes x 4 tests x (go to the node, test) + 2 held-out x 2 + the sequence's start + 3 chained.
   ASSERT_EQ(rig.arm.sent.size(), 9u * 8 + 4 + 1 + 3);
   std::size_t k = 0;
@@ -143,7 +145,7 @@ TEST(JacobianLearningPhase, VisitsTheAnnouncedGridsNodesWithTheJacobianModulesTe
   EXPECT_EQ(probesBySet(rig.progress.reports),
             (std::map<std::string, int>{{"jacobian_learning", 36}, {"jacobian_prediction", 2}, {"jacobian_sequence", 3}}));
   EXPECT_TRUE(rig.progress.reports.back().phase_done);
-  EXPECT_EQ(rig.progress.reports.back().total, 9u + 2 + 3);
+  EXPECT_EQ(rig.progress.reports.back().total, 36u + 2 + 3);
 }
 
 TEST(JacobianLearningPhase, TheSequenceIsChainedAndStaysWithinTheJointLimits) {
@@ -201,7 +203,7 @@ TEST(JacobianLearningPhase, ALostBodyIsWarnedAboutButASilentTrackerStopsThePhase
 TEST(JacobianLearningPhase, TheFactoryNamesABadValue) {
   ex::MapConfigSource c("/d/jacobian_learning", {{"dq", {0.1, 0.6}}, {"held_out", {1}}, {"sequence", {1}},
                                                  {"held_out_step", {0.03, 0.05}}, {"body_timeout", {1}},
-                                                 {"grid_timeout", {1}}});
+                                                 {"grid_timeout", {1}}, {"chained", {1}}});
   try {
     ex::makeJacobianLearningPhase(c);
     FAIL() << "no exception";
@@ -276,4 +278,75 @@ TEST(CollisionLearningPhase, BoxBesideLink2StandsOnTheTableAtTheTouchPosture) {
   EXPECT_THROW(ex::boxBesideLink2(visual_collision_learning::sim::SceneConfig(), Eigen::Vector2d(0, 1), 1.5, 0.01,
                                   Eigen::Vector3d(0.1, 0.1, 0.2), "b"),
                ConfigError);
+}
+
+namespace {
+
+/// Every observation asked for once, in command order, each while at most `depth` commands were unobserved;
+/// returns the most commands sent beyond an observation when it was asked for.
+std::size_t checkPipelined(const std::vector<std::uint32_t>& asked, const std::vector<std::size_t>& sent_when_asked,
+                           std::size_t depth) {
+  EXPECT_EQ(asked.size(), sent_when_asked.size());
+  std::size_t lead = 0;
+  for (std::size_t k = 0; k < asked.size(); ++k) {
+    if (k > 0) {
+      EXPECT_GT(asked[k], asked[k - 1]) << "observations asked for out of order";
+    }
+    EXPECT_GE(sent_when_asked[k], asked[k]);
+    lead = std::max(lead, sent_when_asked[k] - asked[k]);
+  }
+  EXPECT_LE(lead, depth - 1) << "more than " << depth << " commands unobserved";
+  return lead;
+}
+
+}  // namespace
+
+TEST(Pipelining, BodyAcquisitionSendsAheadAndStillAsksForEveryProbeInOrder) {
+  Rig rig;
+  rig.perception.arm = &rig.arm;
+  rig.context.commands_in_flight = 4;
+  ex::BodyAcquisitionPhase({30, 0.03, 0.05, 1.0}).run(rig.context);
+  ASSERT_EQ(rig.arm.sent.size(), 60u);
+  std::vector<std::uint32_t> probes;
+  for (std::uint32_t id = 2; id <= 60; id += 2) probes.push_back(id);
+  EXPECT_EQ(rig.perception.asked, probes);  // a burst loses nothing
+  // The repositioning moves count too: a probe is waited for once its posture and probe are sent after it.
+  EXPECT_EQ(checkPipelined(rig.perception.asked, rig.perception.sent_when_asked, 4), 2u);
+  EXPECT_EQ(probesBySet(rig.progress.reports), (std::map<std::string, int>{{"body_acquisition", 30}}));
+  EXPECT_TRUE(rig.progress.reports.back().phase_done);
+  EXPECT_EQ(rig.progress.reports.back().index, 30u);
+}
+
+TEST(Pipelining, TheJacobianTourOnThePapersGridReportsEveryTestOnce) {
+  Rig rig;
+  rig.perception.arm = &rig.arm;
+  rig.context.commands_in_flight = 4;
+  ex::JacobianLearningPhase(jacobianConfig(5, 7)).run(rig.context);  // 11 x 11 nodes 5 and 10 deg apart
+  EXPECT_EQ(rig.arm.sent.size(), 529u + 5 * 2 + 1 + 7);
+  EXPECT_EQ(checkPipelined(rig.perception.asked, rig.perception.sent_when_asked, 4), 3u);
+  EXPECT_EQ(probesBySet(rig.progress.reports),
+            (std::map<std::string, int>{{"jacobian_learning", 484}, {"jacobian_prediction", 5}, {"jacobian_sequence", 7}}));
+  EXPECT_EQ(rig.progress.reports.back().index, 484u + 5 + 7);
+  EXPECT_EQ(rig.progress.reports.back().total, 484u + 5 + 7);
+}
+
+TEST(Pipelining, TheCollisionTestSetsSendAheadButLearningWaitsForEachVerdict) {
+  Rig rig;
+  rig.perception.arm = &rig.arm;
+  rig.context.commands_in_flight = 4;
+  rig.arm.q2_wall = jac::degToRad(50 + 0.25 * 100);
+  ex::CollisionLearningPhase(collisionConfig()).run(rig.context);
+  const auto sets = probesBySet(rig.progress.reports);
+  const std::size_t learning = static_cast<std::size_t>(sets.at("collision_learning"));
+  ASSERT_EQ(rig.perception.collisions_asked.size(), learning + 40);
+  for (std::size_t k = 0; k < learning; ++k) {  // learning: lockstep, the verdict before the next command
+    EXPECT_EQ(rig.perception.sent_when_asked[k], rig.perception.collisions_asked[k]);
+  }
+  const std::vector<std::uint32_t> tests(rig.perception.collisions_asked.begin() + learning,
+                                         rig.perception.collisions_asked.end());
+  const std::vector<std::size_t> sent(rig.perception.sent_when_asked.begin() + learning,
+                                      rig.perception.sent_when_asked.end());
+  EXPECT_EQ(checkPipelined(tests, sent, 4), 3u);
+  EXPECT_EQ(sets.at("collision_test_a"), 20);
+  EXPECT_EQ(sets.at("collision_test_b"), 20);
 }

@@ -23,6 +23,9 @@ class ConfigSource {
   double number(const std::string& key);
   /// @throws ConfigError when missing or not an integer within [lo, hi].
   int integer(const std::string& key, int lo, int hi);
+  /// A yes/no value: true or false (the driver's parameter server), or 1 or 0.
+  /// @throws ConfigError when missing or neither.
+  virtual bool flag(const std::string& key) { return integer(key, 0, 1) != 0; }
   /// A list of exactly `n` numbers. @throws ConfigError otherwise.
   std::vector<double> numbers(const std::string& key, std::size_t n);
   std::string fullName(const std::string& key) const { return name() + "/" + key; }

@@ -150,6 +150,9 @@ struct PhaseContext {
   ProgressPort& progress;
   std::uint32_t seed;
   ReachPort* reach = nullptr;
+  /// The open-loop phases send commands ahead of the learners' observations, at most this many unobserved
+  /// (ObservationWindow); 1: wait for each, as the closed-loop phases always do.
+  std::uint32_t commands_in_flight = 1;
 };
 
 }  // namespace experiment

@@ -1,6 +1,7 @@
 #include "visual_collision_learning/experiment/phases/body_acquisition_phase.h"
 
 #include "visual_collision_learning/common/config_error.h"
+#include "visual_collision_learning/experiment/observation_window.h"
 
 #include <cstdio>
 
@@ -40,22 +41,29 @@ void BodyAcquisitionPhase::run(PhaseContext& context) {
   Progress progress{"body_acquisition", "body_acquisition", 0, total, 0, false};
   context.progress.report(progress);
   std::uint32_t found = 0;
+  ObservationWindow window(context.commands_in_flight);  // open loop: the plan is made in advance
   for (std::uint32_t i = 0; i < total; ++i) {
+    window.beforeSend();
     context.arm.move(plan[i].posture, ArmPort::Mode::kAbsolute);
+    window.sent();
+    window.beforeSend();
     const ArmStep probe = context.arm.move(plan[i].displacement, ArmPort::Mode::kRelative);
-    const std::optional<BodySighting> body = context.perception.body(probe.id, config_.body_timeout);
-    if (!body) context.progress.warn("body_acquisition: no body observation for command " + std::to_string(probe.id));
-    found += body && body->found ? 1 : 0;
-    progress.index = i + 1;
-    progress.probe_id = probe.id;
-    context.progress.report(progress);
-    if ((i + 1) % 10 == 0 || i + 1 == total) {
-      char line[128];
-      std::snprintf(line, sizeof(line), "[body_acquisition] %u/%u probes, body found in %.1f%%", i + 1, total,
-                    100.0 * found / (i + 1));
-      context.progress.info(line);
-    }
+    window.observe([&, id = probe.id]() {
+      const std::optional<BodySighting> body = context.perception.body(id, config_.body_timeout);
+      if (!body) context.progress.warn("body_acquisition: no body observation for command " + std::to_string(id));
+      found += body && body->found ? 1 : 0;
+      ++progress.index;
+      progress.probe_id = id;
+      context.progress.report(progress);
+      if (progress.index % 10 == 0 || progress.index == total) {
+        char line[128];
+        std::snprintf(line, sizeof(line), "[body_acquisition] %u/%u probes, body found in %.1f%%", progress.index, total,
+                      100.0 * found / progress.index);
+        context.progress.info(line);
+      }
+    });
   }
+  window.drain();
   progress.probe_id = 0;
   progress.phase_done = true;
   context.progress.report(progress);

@@ -59,32 +59,44 @@ Eigen::Vector2d CollisionLearningPhase::clampToLimits(const Eigen::Vector2d& q) 
   return q.cwiseMax(limits_.q_min).cwiseMin(limits_.q_max);
 }
 
+ArmStep CollisionLearningPhase::send(PhaseContext& context, const Eigen::Vector2d& q, ArmPort::Mode mode) {
+  if (window_) window_->beforeSend();
+  return context.arm.move(q, mode);
+}
+
 void CollisionLearningPhase::observe(PhaseContext& context, const ArmStep& step, const std::string& set) {
-  if (!context.perception.collision(step.id, config_.timeout)) {
-    context.progress.warn(set + ": no collision_state for command " + std::to_string(step.id));
+  auto wait = [this, &context, set, id = step.id]() {
+    if (!context.perception.collision(id, config_.timeout)) {
+      context.progress.warn(set + ": no collision_state for command " + std::to_string(id));
+    }
+    ++progress_.index;
+    progress_.probe_set = set;
+    progress_.probe_id = id;
+    context.progress.report(progress_);
+  };
+  if (window_) {
+    window_->observe(wait);
+  } else {
+    wait();
   }
-  ++progress_.index;
-  progress_.probe_set = set;
-  progress_.probe_id = step.id;
-  context.progress.report(progress_);
 }
 
 int CollisionLearningPhase::approach(PhaseContext& context, const Eigen::Vector2d& touch, const std::string& set,
                                      bool push_again) {
   const Eigen::Vector2d start =
       clampToLimits(touch + Eigen::Vector2d(uniform(-config_.spread, config_.spread), -uniform(config_.back_off[0], config_.back_off[1])));
-  observe(context, context.arm.move(start, ArmPort::Mode::kAbsolute), set);
+  observe(context, send(context, start, ArmPort::Mode::kAbsolute), set);
   int images = 1;
   for (int k = 0; k < config_.max_pushes; ++k) {
     const Eigen::Vector2d dq(uniform(-config_.push_q1, config_.push_q1), uniform(config_.push[0], config_.push[1]));
-    const ArmStep step = context.arm.move(dq, ArmPort::Mode::kRelative);
+    const ArmStep step = send(context, dq, ArmPort::Mode::kRelative);
     observe(context, step, set);
     ++images;
     // The driver may read the joints to end the approach; the learner decides from vision alone.
     const bool stopped_short = (step.q_after - step.q_before - step.dq_commanded).norm() > 1e-6;
     if (stopped_short || step.clamped) {
       if (push_again) {  // a push into the box that cannot move at all: the paper's x(t + dt) = x(t)
-        observe(context, context.arm.move(dq, ArmPort::Mode::kRelative), set);
+        observe(context, send(context, dq, ArmPort::Mode::kRelative), set);
         ++images;
       }
       break;
@@ -94,6 +106,8 @@ int CollisionLearningPhase::approach(PhaseContext& context, const Eigen::Vector2
 }
 
 void CollisionLearningPhase::testSet(PhaseContext& context, const Eigen::Vector2d& touch, const std::string& set) {
+  // The learner only recognises here, and an approach ends on the arm's answer, not on the verdict: open loop.
+  window_ = std::make_unique<ObservationWindow>(context.commands_in_flight);
   int images = 0;
   for (int a = 0; a < config_.test_approaches && images < config_.test_images; ++a) {
     images += approach(context, touch, set, false);
@@ -102,9 +116,11 @@ void CollisionLearningPhase::testSet(PhaseContext& context, const Eigen::Vector2
   while (images < config_.test_images) {
     const Eigen::Vector2d q =
         clampToLimits(touch + Eigen::Vector2d(uniform(-config_.spread, config_.spread), -uniform(config_.near[0], config_.near[1])));
-    observe(context, context.arm.move(q, ArmPort::Mode::kAbsolute), set);
+    observe(context, send(context, q, ArmPort::Mode::kAbsolute), set);
     ++images;
   }
+  window_->drain();  // before the scene changes
+  window_.reset();
   context.progress.info("[collision_learning] " + set + ": " + std::to_string(images) + " test images");
 }
 

@@ -2,7 +2,8 @@
 
 #include "visual_collision_learning/common/config_error.h"
 #include "visual_collision_learning/experiment/body_acquisition_plan.h"
-#include "visual_collision_learning/jacobian/test_displacements.h"
+#include "visual_collision_learning/experiment/jacobian_sweep.h"
+#include "visual_collision_learning/experiment/observation_window.h"
 
 #include <cmath>
 #include <cstdio>
@@ -18,6 +19,7 @@ std::unique_ptr<Phase> makeJacobianLearningPhase(ConfigSource& config) {
   if (!(c.dq.minCoeff() > 0 && c.dq.maxCoeff() < 0.5)) {
     throw ConfigError(config.fullName("dq"), "test displacements must be in (0, 0.5) rad");
   }
+  c.chained = config.flag("chained");
   c.held_out = config.integer("held_out", 0, 10000);
   c.sequence = config.integer("sequence", 0, 10000);
   const std::vector<double> step = config.numbers("held_out_step", 2);
@@ -69,39 +71,57 @@ void JacobianLearningPhase::run(PhaseContext& context) {
                                            "cannot be reached (check the estimator's joint limits)");
   }
   clearWorkspace(context);
+  const std::vector<SweepMove> sweep = makeJacobianSweep(grid, config_.dq, config_.chained);
   const auto nodes = static_cast<std::uint32_t>(grid.cellCount());
-  const auto total = nodes + static_cast<std::uint32_t>(config_.held_out + config_.sequence);
+  std::uint32_t tests = 0;
+  for (const SweepMove& m : sweep) tests += m.test ? 1 : 0;
+  const auto total = tests + static_cast<std::uint32_t>(config_.held_out + config_.sequence);
   Progress progress{"jacobian_learning", "jacobian_learning", 0, total, 0, false};
   context.progress.report(progress);
+  // Open loop: no command depends on what the learners make of the last one.
+  ObservationWindow window(context.commands_in_flight);
   // Consecutive probes without the learners' body: a tracker without a model (body acquisition neither ran nor was
   // loaded) would otherwise cost a timeout at each of hundreds of probes.
   int missing_in_a_row = 0;
-  auto probe = [&](const std::string& set, const Eigen::Vector2d& dq) {
-    const ArmStep step = context.arm.move(dq, ArmPort::Mode::kRelative);
-    if (!context.perception.trackedBody(step.id, config_.body_timeout)) {
-      context.progress.warn(set + ": no body observation for command " + std::to_string(step.id));
-      if (++missing_in_a_row >= kMaxMissingBodies) {
-        throw PortError("no observation of the learners' body (body/tracked) for " + std::to_string(missing_in_a_row) +
-                        " commands in a row: is the body tracker running with a model (run body_acquisition first, or "
-                        "give body_tracker/load_model)?");
-      }
-    } else {
-      missing_in_a_row = 0;
-    }
-    progress.probe_set = set;
-    progress.probe_id = step.id;
-    context.progress.report(progress);
+  auto move = [&](const Eigen::Vector2d& q, ArmPort::Mode mode) {
+    window.beforeSend();
+    context.arm.move(q, mode);
+    window.sent();
   };
-  for (int i = 0; i < grid.n1; ++i) {
-    for (int j = 0; j < grid.n2; ++j) {
-      for (const Eigen::Vector2d& dq : jacobian::nodeTestDisplacements(grid, i, j, config_.dq[0], config_.dq[1])) {
-        context.arm.move(grid.nodePosture(i, j), ArmPort::Mode::kAbsolute);
-        probe("jacobian_learning", dq);
+  auto probe = [&](const std::string& set, const Eigen::Vector2d& q, ArmPort::Mode mode) {
+    window.beforeSend();
+    const ArmStep step = context.arm.move(q, mode);
+    window.observe([&, set, id = step.id]() {
+      if (!context.perception.trackedBody(id, config_.body_timeout)) {
+        context.progress.warn(set + ": no body observation for command " + std::to_string(id));
+        if (++missing_in_a_row >= kMaxMissingBodies) {
+          throw PortError("no observation of the learners' body (body/tracked) for " + std::to_string(missing_in_a_row) +
+                          " commands in a row: is the body tracker running with a model (run body_acquisition first, "
+                          "or give body_tracker/load_model)?");
+        }
+      } else {
+        missing_in_a_row = 0;
       }
       ++progress.index;
-      if (progress.index % static_cast<std::uint32_t>(grid.n2) == 0 || progress.index == nodes) {
-        char line[128];
-        std::snprintf(line, sizeof(line), "[jacobian_learning] %u/%u grid postures", progress.index, nodes);
+      progress.probe_set = set;
+      progress.probe_id = id;
+      context.progress.report(progress);
+    });
+  };
+  std::vector<bool> tested(nodes, false);
+  std::uint32_t nodes_tested = 0;
+  for (const SweepMove& m : sweep) {
+    if (!m.test) {
+      move(m.q, m.mode);
+      continue;
+    }
+    probe("jacobian_learning", m.q, m.mode);
+    if (!tested[grid.index(m.i, m.j)]) {
+      tested[grid.index(m.i, m.j)] = true;
+      if (++nodes_tested % static_cast<std::uint32_t>(grid.n2) == 0 || nodes_tested == nodes) {
+        char line[160];
+        std::snprintf(line, sizeof(line), "[jacobian_learning] %u/%u grid postures tested, %zu commands sent of %zu",
+                      nodes_tested, nodes, &m - sweep.data() + 1, sweep.size());
         context.progress.info(line);
       }
     }
@@ -116,9 +136,8 @@ void JacobianLearningPhase::run(PhaseContext& context) {
   held.seed = context.seed * 7919u + 17u;
   const std::vector<BodyProbe> plan = makeBodyAcquisitionPlan(held);
   for (int k = 0; k < config_.held_out; ++k) {
-    context.arm.move(plan[k].posture, ArmPort::Mode::kAbsolute);
-    ++progress.index;
-    probe("jacobian_prediction", plan[k].displacement);
+    move(plan[k].posture, ArmPort::Mode::kAbsolute);
+    probe("jacobian_prediction", plan[k].displacement, ArmPort::Mode::kRelative);
   }
   if (config_.held_out > 0) context.progress.info("[jacobian_learning] " + std::to_string(config_.held_out) + " held-out commands done");
   // The chained sequence starts where the last held-out plan's first posture would put it: a fresh posture.
@@ -126,14 +145,14 @@ void JacobianLearningPhase::run(PhaseContext& context) {
     held.poses = 1;
     held.seed = context.seed * 104729u + 29u;
     const Eigen::Vector2d start = makeBodyAcquisitionPlan(held)[0].posture;
-    context.arm.move(start, ArmPort::Mode::kAbsolute);
+    move(start, ArmPort::Mode::kAbsolute);
     for (const Eigen::Vector2d& dq :
          makeCommandSequence(start, limits, config_.sequence, config_.min_step, config_.max_step, held.seed + 1)) {
-      ++progress.index;
-      probe("jacobian_sequence", dq);
+      probe("jacobian_sequence", dq, ArmPort::Mode::kRelative);
     }
     context.progress.info("[jacobian_learning] " + std::to_string(config_.sequence) + " chained commands done");
   }
+  window.drain();
   progress.probe_set = "jacobian_learning";
   progress.probe_id = 0;
   progress.phase_done = true;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "visual_collision_learning/experiment/observation_window.h"
 #include "visual_collision_learning/experiment/phase.h"
 
 #include <Eigen/Core>
@@ -43,6 +44,9 @@ class CollisionLearningPhase : public Phase {
  private:
   /// One approach from a backed-off start; returns the images it made (commands sent).
   int approach(PhaseContext& context, const Eigen::Vector2d& touch, const std::string& set, bool push_again);
+  /// Sends a command: at once while learning (closed loop), through the window in a test set.
+  ArmStep send(PhaseContext& context, const Eigen::Vector2d& q, ArmPort::Mode mode);
+  /// Waits for the learner's verdict on `step`, at once or when the test set's window says.
   void observe(PhaseContext& context, const ArmStep& step, const std::string& set);
   void testSet(PhaseContext& context, const Eigen::Vector2d& touch, const std::string& set);
   void place(PhaseContext& context, const Eigen::Vector2d& touch, const std::string& name);
@@ -53,6 +57,8 @@ class CollisionLearningPhase : public Phase {
   JointLimits limits_;
   std::mt19937 rng_;
   Progress progress_;
+  /// The test sets are open loop: commands go ahead of the learner's verdicts (nullptr while learning).
+  std::unique_ptr<ObservationWindow> window_;
 };
 
 /// Reads every Config field (all required; names as the fields). @throws ConfigError naming the key.

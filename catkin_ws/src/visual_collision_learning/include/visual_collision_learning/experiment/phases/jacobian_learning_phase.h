@@ -8,7 +8,8 @@ namespace visual_collision_learning {
 namespace experiment {
 
 /// Paper §3.2, §4.2: at every node of the estimator's joint grid, the four tests ±dq1, ±dq2 (each from the
-/// node, jacobian::nodeTestDisplacements), labelled "jacobian_learning". Then, never learned from:
+/// node, jacobian::nodeTestDisplacements), labelled "jacobian_learning", chained into a tour of the grid unless
+/// configured otherwise (makeJacobianSweep). Then, never learned from:
 /// `held_out` random postures with one small random command each ("jacobian_prediction"), and a chained
 /// sequence of `sequence` small random commands from one random posture ("jacobian_sequence"), the way the
 /// planner will use the Jacobian (x(t) + J dq against the next observed body).
@@ -19,6 +20,7 @@ class JacobianLearningPhase : public Phase {
 
   struct Config {
     Eigen::Vector2d dq = Eigen::Vector2d::Zero();    ///< test sizes on q1, q2 [rad], each in (0, 0.5)
+    bool chained = true;                             ///< the tests as a tour (makeJacobianSweep), not one by one
     int held_out = 0;                                ///< held-out commands, in [0, 10000]
     int sequence = 0;                                ///< chained commands, in [0, 10000]
     double min_step = 0, max_step = 0;               ///< |dq| of held-out and sequence commands [rad]
@@ -32,7 +34,7 @@ class JacobianLearningPhase : public Phase {
   Config config_;
 };
 
-/// Reads dq, held_out, sequence, held_out_step ([min, max] rad), body_timeout, grid_timeout (all required).
+/// Reads dq, chained, held_out, sequence, held_out_step ([min, max] rad), body_timeout, grid_timeout (all required).
 /// @throws ConfigError naming the key.
 std::unique_ptr<Phase> makeJacobianLearningPhase(ConfigSource& config);
 
