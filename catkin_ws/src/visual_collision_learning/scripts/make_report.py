@@ -747,17 +747,67 @@ def reach_section(m, compares, figures):
     return rows
 
 
+# Speed: the whole run, the frame rate against bare SIFT's with every worker busy, one closed-loop step against
+# one bare SIFT, and the perception pipeline's per-frame cost against bare SIFT.
+TIMING_TARGETS = {'wall_s': 240.0, 'frame_rate_to_sift_floor': 0.8, 'latency_to_sift_ratio': 1.3,
+                  'pipeline_to_sift_ratio': 1.2}
+
+
+def timing_phase_rows(m, t):
+    """The per-phase table, phases in the run's order (older metrics.json: no frames, shown as —)."""
+    phases = t.get('phases')
+    if not isinstance(phases, dict) or not phases:
+        return []
+    order = [p for p in m.get('phases', []) if p in phases] + sorted(p for p in phases if p not in m.get('phases', []))
+    rows = ['| phase | wall time | commands | frames | frames / s |', '|---|---|---|---|---|']
+    for phase in order:
+        v = phases[phase] if isinstance(phases[phase], dict) else {}
+        rows.append('| %s | %s s | %s | %s | %s |' % (phase, num(v.get('wall_s')), num(v.get('commands'), '%d'),
+                                                   num(v.get('frames'), '%d'), num(v.get('frames_per_s'), '%.2f')))
+    return rows
+
+
 def timing_table(m):
-    t = m.get('timing', {})
+    t = m.get('timing')
+    if not isinstance(t, dict):
+        return []
+    cl = get(t, 'closed_loop') or {}
     rows = ['| timing | value |', '|---|---|']
-    rows.append('| wall time of the run | %s s |' % num(t.get('wall_s')))
-    rows.append('| frames | %d |' % (t.get('frames') or 0))
-    for phase, v in t.get('phases', {}).items():
-        rows.append('| phase %s | %s s, %d commands |' % (phase, num(v.get('wall_s')), v.get('commands', 0)))
+    wall = t.get('wall_s')
+    rows.append('| wall time of the run | %s s (target ≤ %g s: %s) |' % (
+        num(wall), TIMING_TARGETS['wall_s'], target_met(wall, TIMING_TARGETS['wall_s'])))
+    rows.append('| frames (SIFTed, whole run) | %s |' % num(t.get('frames'), '%d'))
+    rows.append('| frame rate, frames / wall time | %s frames/s |' % num(t.get('frames_per_s'), '%.2f'))
+    rows.append('| SIFT workers, usable cores | %s, %s |' % (num(t.get('workers'), '%d'), num(t.get('cores'), '%d')))
+    rows.append('| SIFT floor: min(workers, cores) × 1000 / bare SIFT median | %s frames/s |' %
+                num(t.get('sift_floor_frames_per_s'), '%.2f'))
+    ratio = t.get('frame_rate_to_sift_floor')
+    rows.append('| frame rate / SIFT floor | %s (target ≥ %g: %s) |' % (
+        num(ratio, '%.2f'), TIMING_TARGETS['frame_rate_to_sift_floor'],
+        target_met_at_least(ratio, TIMING_TARGETS['frame_rate_to_sift_floor'])))
+    steps = cl.get('steps')
+    rows.append('| closed-loop step (reaching, avoidance: command to next command of a goal), median / p90 | '
+                '%s / %s ms over %s steps |' % (num(cl.get('median_ms'), '%.0f'), num(cl.get('p90_ms'), '%.0f'),
+                                                num(steps, '%d')))
+    rows.append('| bare SIFT in the closed-loop phases, median | %s ms |' % num(cl.get('bare_sift_ms')))
+    ratio = cl.get('latency_to_sift_ratio')
+    rows.append('| closed-loop step latency / bare SIFT | %s (target ≤ %g: %s) |' % (
+        num(ratio, '%.2f'), TIMING_TARGETS['latency_to_sift_ratio'],
+        target_met(ratio, TIMING_TARGETS['latency_to_sift_ratio'])))
     rows.append('| feature extraction (SIFT + message), median | %s ms |' % num(t.get('feature_extraction_ms')))
     rows.append('| body detection (match + mean shift + select), median | %s ms |' % num(t.get('body_detection_ms')))
     rows.append('| OpenCV bare SIFT detect+compute, same frames, median | %s ms |' % num(t.get('bare_sift_ms')))
-    rows.append('| pipeline / bare SIFT | %s (target ≤ 1.2) |' % num(t.get('pipeline_to_sift_ratio'), '%.2f'))
+    ratio = t.get('pipeline_to_sift_ratio')
+    rows.append('| pipeline / bare SIFT, per frame | %s (target ≤ %g: %s) |' % (
+        num(ratio, '%.2f'), TIMING_TARGETS['pipeline_to_sift_ratio'],
+        target_met(ratio, TIMING_TARGETS['pipeline_to_sift_ratio'])))
+    phase_rows = timing_phase_rows(m, t)
+    if phase_rows:
+        rows += [''] + phase_rows
+    rows += ['', 'A phase\'s frames are those rendered between its first and its last status (its wall time). The '
+             'SIFT floor uses the median bare SIFT of all frames: in the open-loop phases both workers SIFT at '
+             'once, so it is measured with both cores busy. A closed-loop step runs from one planner command to '
+             'the next of the same goal (the ABSOLUTE repositioning before each goal ends a goal).']
     return rows
 
 

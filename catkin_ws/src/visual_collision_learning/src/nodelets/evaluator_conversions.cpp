@@ -3,6 +3,10 @@
 #include <boost/make_shared.hpp>
 #include <cv_bridge/cv_bridge.h>
 
+#include <thread>
+
+#include <sched.h>
+
 namespace visual_collision_learning {
 
 evaluation::SharedImage sharedImage(const sensor_msgs::ImageConstPtr& m, const std::string& encoding) {
@@ -12,6 +16,22 @@ evaluation::SharedImage sharedImage(const sensor_msgs::ImageConstPtr& m, const s
 evaluation::BodyInput bodyInput(const BodyObservation& m) {
   return {stampOf(m.header.stamp), m.header.frame_id, m.id, m.matcher, m.found != 0, {m.position.x, m.position.y},
           {m.displacement.x, m.displacement.y}, m.processing_ms};
+}
+
+evaluation::FrameTiming frameTiming(const FeatureFrame& m) {
+  return {stampOf(m.header.stamp), m.processing_ms, m.sift_ms, m.workers};
+}
+
+evaluation::CommandTiming commandTiming(const MotorCommand& m, const ros::Time& arrival) {
+  return {stampOf(m.header.stamp.isZero() ? arrival : m.header.stamp), m.mode == MotorCommand::RELATIVE};
+}
+
+unsigned usableCores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  const int n = sched_getaffinity(0, sizeof(set), &set) == 0 ? CPU_COUNT(&set) : 0;
+  if (n > 0) return static_cast<unsigned>(n);
+  return std::thread::hardware_concurrency();
 }
 
 BodyVerdictConstPtr toVerdictMessage(const evaluation::BodyInput& body, const evaluation::BodyVerdict& v) {

@@ -14,6 +14,7 @@
 #include "visual_collision_learning/FeatureMatches.h"
 #include "visual_collision_learning/GroundTruthState.h"
 #include "visual_collision_learning/JacobianPrediction.h"
+#include "visual_collision_learning/MotorCommand.h"
 #include "visual_collision_learning/StepResult.h"
 #include "visual_collision_learning/evaluation/run_evaluator.h"
 
@@ -86,6 +87,7 @@ void EvaluatorNodelet::onInit() {
   }
   ::mkdir(results_dir_.c_str(), 0755);
   start_ = ros::WallTime::now();
+  evaluator_->metrics().timing().setCores(usableCores());  // the SIFT floor's cap on workers
   written_pub_ = getNodeHandle().advertise<std_msgs::String>("evaluation/written", 1, true);
   verdict_pub_ = getNodeHandle().advertise<BodyVerdict>("evaluation/body", 50);
   subscribe<sensor_msgs::Image>("ground_truth/labels", 100, [this](const auto& m, const auto& ptr) {
@@ -100,7 +102,7 @@ void EvaluatorNodelet::onInit() {
                                                    m.obstacle_distances, m.blocked != 0});
   });
   subscribe<FeatureFrame>("features", 100, [this](const FeatureFrame& m, const auto&) {
-    evaluator_->metrics().timing().addFrame(m.processing_ms, m.sift_ms);
+    evaluator_->metrics().timing().addFrame(frameTiming(m));
     std::vector<cv::Point2f> keypoints;
     for (const Keypoint& k : m.keypoints) keypoints.emplace_back(k.x, k.y);
     evaluator_->addKeypoints(stampOf(m.header.stamp), keypoints);
@@ -131,6 +133,9 @@ void EvaluatorNodelet::onInit() {
     evaluator_->metrics().addCollisionVerdicts(m.id, m.recognizer_names, {m.recognizer_collision.begin(),
                                                                           m.recognizer_collision.end()});
   });
+  subscribe<MotorCommand>("arm/command", 50, [this](const MotorCommand& m, const auto&) {
+    evaluator_->metrics().timing().addCommand(commandTiming(m, ros::Time::now()));  // closed-loop step latency
+  });
   subscribe<JacobianGrid>("jacobian_grid", 2, [this](const auto&, const auto& ptr) { grid_ = ptr; });
   subscribe<ExperimentStatus>("experiment/status", 20, [this](const auto& m, const auto&) { onStatus(m); });
   reach_ = std::make_unique<ReachRecorder>(getNodeHandle(), mutex_, evaluator_->metrics(), results_dir_,
@@ -141,7 +146,9 @@ void EvaluatorNodelet::onInit() {
 void EvaluatorNodelet::onStatus(const ExperimentStatus& s) {
   evaluation::ExperimentMetrics& metrics = evaluator_->metrics();
   metrics.run().update(s.seed, s.phase, s.phases);
-  if (s.phase_done) metrics.timing().addPhase(s.phase, s.phase_wall_s, static_cast<int>(s.commands));
+  if (s.phase_done) {
+    metrics.timing().addPhase(s.phase, s.phase_wall_s, static_cast<int>(s.commands), stampOf(s.header.stamp));
+  }
   if (s.probe_id != 0) metrics.addProbe(s.phase, s.probe_id);
   if (s.probe_id != 0 && s.phase == evaluation::kBodyAcquisitionPhase && metrics.bodies().probes() % 10 == 0) {
     NODELET_INFO("[evaluator] %s %u/%u: %s", s.phase.c_str(), s.index, s.total,
