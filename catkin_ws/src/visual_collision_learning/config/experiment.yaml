@@ -108,6 +108,8 @@ body_detector:
   compare_matchers:           # measured in the same run, beside the default
     - strategy: plain         # the paper's: nearest descriptor, no check
       search_radius_px: 0.0   # whole frame, as the paper
+  compare_in_phases: [body_acquisition]  # they are scored on its probes (body_extraction.by_matcher); in the other
+                              # phases they would only take the cores from SIFT. []: compare in every phase
   mean_shift:
     kernel: flat              # the Gaussian kernel is ~25x slower and merges small motions into the background
     displacement_bandwidth_px: 1.5

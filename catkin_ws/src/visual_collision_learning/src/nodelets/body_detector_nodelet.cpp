@@ -17,6 +17,7 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/image_encodings.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -54,32 +55,27 @@ class BodyDetectorNodelet : public nodelet::Nodelet {
   std::unique_ptr<vision::BodyProbeDetector> detector_;  // the configured matcher, and others measured beside it
   std::unique_ptr<vision::NoiseFeatureCollector> noise_;
   std::map<std::int64_t, sensor_msgs::ImageConstPtr> images_;  // for the debug image only
+  // The compared matchers are scored on body acquisition's probes: elsewhere they would only take SIFT's cores.
+  std::vector<std::string> compare_phases_;
+  bool comparing_ = true;
 };
 
 void BodyDetectorNodelet::onInit() {
   ros::NodeHandle& nh = getNodeHandle();
   ros::NodeHandle& pnh = getPrivateNodeHandle();
   vision::BodyProbeDetectorConfig config;
-  vision::BodyDetectorConfig& primary = config.primary;
+  const vision::BodyDetectorConfig& primary = config.primary;
   vision::NoiseFeatureCollectorConfig noise;
   double stamp_tolerance = 0.0, joint_tolerance = 1e-6;
   std::string load_path;
   try {
     ParamReader p = ParamReader::fromNodeHandle(pnh);
-    primary = readBodyDetectorConfig(p);
-    for (ParamReader& other : p.list("compare_matchers")) {
-      vision::BodyDetectorConfig c = primary;
-      c.matching = readMatchParams(other, vision::MatchParams());  // the defaults, not the main matcher's
-      c.validate();
-      config.compare.push_back(c);
-    }
+    config = readBodyProbeDetectorConfig(p);
+    p.get("compare_in_phases", compare_phases_);
     p.get("stamp_tolerance", stamp_tolerance);
     p.get("joint_tolerance", joint_tolerance);
-    p.get("max_joint_step", config.max_joint_step_rad);
     if (!(stamp_tolerance >= 0 && stamp_tolerance < 10)) throw ParamError(p.fullName("stamp_tolerance") + ": must be in [0, 10) s");
     if (!(joint_tolerance >= 0 && joint_tolerance < 0.1)) throw ParamError(p.fullName("joint_tolerance") + ": must be in [0, 0.1) rad");
-    const double max_step = config.max_joint_step_rad;
-    if (!(max_step > 0 && max_step <= M_PI)) throw ParamError(p.fullName("max_joint_step") + ": must be in (0, pi] rad");
     noise = readNoiseCollectorConfig(p);
     p.get("load_noise_store", load_path);
     p.rejectUnknown();
@@ -125,9 +121,12 @@ void BodyDetectorNodelet::onInit() {
     process();
   });
   // The noise store is written once per phase (and when unloaded), not after every body.
-  status_sub_ = nh.subscribe<ExperimentStatus>("experiment/status", 10, [this](const ExperimentStatusConstPtr& m) {
+  status_sub_ = nh.subscribe<ExperimentStatus>("experiment/status", 1000, [this](const ExperimentStatusConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (m->phase_done || m->experiment_done) saveNoiseStore();
+    // Before the first status (warm-up, or no driver at all) and in the phases listed: compare.
+    comparing_ = compare_phases_.empty() || m->experiment_done ||
+                 std::find(compare_phases_.begin(), compare_phases_.end(), m->phase) != compare_phases_.end();
   });
   image_sub_ = nh.subscribe<sensor_msgs::Image>("stereo/left/image_raw", 4, [this](const sensor_msgs::ImageConstPtr& msg) {
     if (debug_pub_.getNumSubscribers() == 0) return;  // the image is kept only to draw on
@@ -145,7 +144,7 @@ void BodyDetectorNodelet::process() {
   for (const auto& pair : pairer_->takePairs()) {
     // Only small commands are body probes; repositioning moves change the view too much.
     if (!detector_->isProbe(pair.step)) continue;
-    for (std::size_t k = 0; k < detector_->detectorCount(); ++k) {
+    for (std::size_t k = 0; k < (comparing_ ? detector_->detectorCount() : 1); ++k) {
       const vision::ProbeDetection detection = detector_->detect(k, pair.before->features, pair.after->features);
       BodyObservationPtr msg = boost::make_shared<BodyObservation>();
       msg->header = pair.after->msg->header;

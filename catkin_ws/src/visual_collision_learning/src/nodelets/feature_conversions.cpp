@@ -1,5 +1,6 @@
 #include "feature_conversions.h"
 
+#include <cmath>
 #include <string>
 
 namespace visual_collision_learning {
@@ -126,6 +127,21 @@ vision::BodyDetectorConfig readBodyDetectorConfig(ParamReader& p) {
   p.get("min_motion_px", config.min_motion_px);
   p.get("motion_gate_px", config.motion_gate_px);
   config.validate();
+  return config;
+}
+
+vision::BodyProbeDetectorConfig readBodyProbeDetectorConfig(ParamReader& p) {
+  vision::BodyProbeDetectorConfig config;
+  config.primary = readBodyDetectorConfig(p);
+  for (ParamReader& other : p.list("compare_matchers")) {
+    vision::BodyDetectorConfig c = config.primary;
+    c.matching = readMatchParams(other, vision::MatchParams());  // the defaults, not the main matcher's
+    c.validate();
+    config.compare.push_back(c);
+  }
+  p.get("max_joint_step", config.max_joint_step_rad);
+  const double max_step = config.max_joint_step_rad;
+  if (!(max_step > 0 && max_step <= M_PI)) throw ParamError(p.fullName("max_joint_step") + ": must be in (0, pi] rad");
   return config;
 }
 

@@ -46,6 +46,9 @@ std::vector<vision::Match> fromMessage(const FeatureMatches& msg);
 /// left to the caller's rejectUnknown(). Throws ParamError naming the parameter (wrong type, unknown key under
 /// matching or mean_shift, bad kernel), ConfigError when a value is out of range.
 vision::BodyDetectorConfig readBodyDetectorConfig(ParamReader& p);
+/// The whole probe detector: readBodyDetectorConfig(p) as the primary, each of `compare_matchers` (its matching over
+/// vision::MatchParams' defaults, the rest as the primary's) and max_joint_step. Throws as readBodyDetectorConfig.
+vision::BodyProbeDetectorConfig readBodyProbeDetectorConfig(ParamReader& p);
 /// One matcher's parameters (strategy, ratio, search_radius_px, max_displacement_px, consistency_*, guided*) over
 /// `defaults`; throws ParamError on a wrong type or an unknown key, ConfigError on a bad strategy name.
 vision::MatchParams readMatchParams(ParamReader& p, vision::MatchParams defaults);
