@@ -124,7 +124,7 @@ void BodyTrackerNodelet::onInit() {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!tracker_) training_->put<1>(static_cast<std::int64_t>(msg->header.stamp.toNSec()), msg);
   });
-  status_sub_ = nh.subscribe<ExperimentStatus>("experiment/status", 10, [this](const ExperimentStatusConstPtr& m) {
+  status_sub_ = nh.subscribe<ExperimentStatus>("experiment/status", 1000, [this](const ExperimentStatusConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (m->phase == learn_phase_ && m->phase_done && !tracker_) buildModel();
   });

@@ -107,13 +107,13 @@ void EvaluatorNodelet::onInit() {
     for (const Keypoint& k : m.keypoints) keypoints.emplace_back(k.x, k.y);
     evaluator_->addKeypoints(stampOf(m.header.stamp), keypoints);
   });
-  subscribe<BodyObservation>("body", 50, [this](const BodyObservation& m, const auto&) {
+  subscribe<BodyObservation>("body", 500, [this](const BodyObservation& m, const auto&) {
     evaluator_->addPrimaryBody(bodyInput(m));
   });
-  subscribe<BodyObservation>("body_detector/compare", 50, [this](const BodyObservation& m, const auto&) {
+  subscribe<BodyObservation>("body_detector/compare", 500, [this](const BodyObservation& m, const auto&) {
     evaluator_->addBody(bodyInput(m));  // other matchers, judged beside the primary one
   });
-  subscribe<BodyObservation>("body/tracked", 50, [this](const BodyObservation& m, const auto&) {
+  subscribe<BodyObservation>("body/tracked", 500, [this](const BodyObservation& m, const auto&) {
     evaluator_->addTrackedBody(bodyInput(m));  // the tracked point: body_tracking, beside the cluster's
   });
   subscribe<FeatureMatches>("body_detector/matches", 50, [this](const FeatureMatches& m, const auto&) {
@@ -123,21 +123,21 @@ void EvaluatorNodelet::onInit() {
     }
     evaluator_->addMatches(in);
   });
-  subscribe<StepResult>("arm/step", 50, [this](const StepResult& m, const auto&) {
+  subscribe<StepResult>("arm/step", 500, [this](const StepResult& m, const auto&) {
     evaluator_->addStep({m.id, vec2(m.q_before), vec2(m.q_after)});
   });
-  subscribe<JacobianPrediction>("jacobian_estimator/predictions", 50, [this](const JacobianPrediction& m, const auto&) {
+  subscribe<JacobianPrediction>("jacobian_estimator/predictions", 500, [this](const JacobianPrediction& m, const auto&) {
     evaluator_->metrics().jacobian().addPrediction(m.id, {vec2(m.dx_observed), vec2(m.dx_batch), vec2(m.dx_online)});
   });
-  subscribe<CollisionState>("collision_state", 50, [this](const CollisionState& m, const auto&) {
+  subscribe<CollisionState>("collision_state", 500, [this](const CollisionState& m, const auto&) {
     evaluator_->metrics().addCollisionVerdicts(m.id, m.recognizer_names, {m.recognizer_collision.begin(),
                                                                           m.recognizer_collision.end()});
   });
-  subscribe<MotorCommand>("arm/command", 50, [this](const MotorCommand& m, const auto&) {
+  subscribe<MotorCommand>("arm/command", 500, [this](const MotorCommand& m, const auto&) {
     evaluator_->metrics().timing().addCommand(commandTiming(m, ros::Time::now()));  // closed-loop step latency
   });
   subscribe<JacobianGrid>("jacobian_grid", 2, [this](const auto&, const auto& ptr) { grid_ = ptr; });
-  subscribe<ExperimentStatus>("experiment/status", 20, [this](const auto& m, const auto&) { onStatus(m); });
+  subscribe<ExperimentStatus>("experiment/status", 1000, [this](const auto& m, const auto&) { onStatus(m); });
   reach_ = std::make_unique<ReachRecorder>(getNodeHandle(), mutex_, evaluator_->metrics(), results_dir_,
                                            [this] { return evaluator_->metrics().run().phase(); });
   NODELET_INFO("evaluator ready: results in %s", results_dir_.c_str());

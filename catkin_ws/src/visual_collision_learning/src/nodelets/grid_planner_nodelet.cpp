@@ -94,7 +94,7 @@ void GridPlannerNodelet::onInit() {
     std::lock_guard<std::mutex> lock(mutex_);
     info_ = m;
   });
-  status_sub_ = nh.subscribe<ExperimentStatus>("experiment/status", 10, [this](const ExperimentStatusConstPtr& m) {
+  status_sub_ = nh.subscribe<ExperimentStatus>("experiment/status", 1000, [this](const ExperimentStatusConstPtr& m) {
     if (m->phase_done && m->phase == params_.learn_phase) {  // learning is over: the grid is made and saved now
       std::string why;
       std::unique_lock<std::mutex> use(use_mutex_, std::try_to_lock);  // else a goal runs and saves at its end

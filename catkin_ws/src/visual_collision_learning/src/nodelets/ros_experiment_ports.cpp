@@ -163,7 +163,8 @@ void RosScenePort::setObstacles(const std::vector<experiment::ObstaclePlacement>
 RosProgressPort::RosProgressPort(ros::NodeHandle& nh, std::string logger, std::vector<std::string> phases,
                                  std::uint32_t seed, const RosArmPort& arm)
     : logger_(std::move(logger)), phases_(std::move(phases)), seed_(seed), arm_(arm) {
-  status_pub_ = nh.advertise<ExperimentStatus>("experiment/status", 10, true);
+  // A lost status loses a probe's label (the evaluator scores probes by it) or a phase's end: queues hold bursts.
+  status_pub_ = nh.advertise<ExperimentStatus>("experiment/status", 1000, true);
 }
 
 void RosProgressPort::report(const experiment::Progress& p) {
