@@ -13,6 +13,7 @@
   <arg name="body_model" default="" doc="a saved models/body_model.yml: the tracker starts from it, so body_acquisition may be skipped"/>
   <arg name="compare" default="" doc="comma-separated results dirs of other runs (e.g. another noise level) shown beside this one in report.md"/>
   <arg name="noise" default="" doc="camera noise stddev [grey levels] over the scene's simulation/pixel_noise_stddev; empty: the scene's"/>
+  <arg name="sift_scale" default="" doc="SIFT on the image scaled by this (feature_extractor/image_scale); 0.5 runs the experiment ~3x faster, with fewer and coarser keypoints (see README); empty: the config's"/>
   <arg name="manager" default="vcl_manager"/>
 
   <!-- One section per nodelet, named as the nodelet: each becomes that nodelet's private namespace. -->
@@ -26,7 +27,9 @@
   </include>
 
   <node pkg="nodelet" type="nodelet" name="feature_extractor"
-        args="load visual_collision_learning/FeatureExtractor $(arg manager) --no-bond" output="screen"/>
+        args="load visual_collision_learning/FeatureExtractor $(arg manager) --no-bond" output="screen">
+    <param if="$(eval sift_scale != '')" name="image_scale" value="$(arg sift_scale)"/>
+  </node>
   <node pkg="nodelet" type="nodelet" name="body_detector"
         args="load visual_collision_learning/BodyDetector $(arg manager) --no-bond" output="screen">
     <param name="noise_store_path" value="$(arg results_dir)/models/noise_features.yml"/>

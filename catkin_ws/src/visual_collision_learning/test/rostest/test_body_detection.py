@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """After small commands in the simulator, BodyObservations with found=true arrive, the evaluator judges
-them on the link, and a large repositioning command is not taken for a body probe."""
+them on the link, and a large repositioning command is not taken for a body probe. The compared matchers run
+before any status and in body acquisition, not in the other phases (compare_in_phases)."""
 import math
 import threading
 import unittest
@@ -8,7 +9,8 @@ import unittest
 import rospy
 import rostest
 
-from visual_collision_learning.msg import BodyObservation, BodyVerdict, FeatureFrame, MotorCommand, StepResult
+from visual_collision_learning.msg import (BodyObservation, BodyVerdict, ExperimentStatus, FeatureFrame, MotorCommand,
+                                          StepResult)
 
 TIMEOUT = 30.0
 
@@ -17,7 +19,7 @@ class BodyDetectionTest(unittest.TestCase):
     def test_small_command_gives_a_body_on_the_link(self):
         rospy.init_node('test_body_detection')
         cond = threading.Condition()
-        bodies, verdicts, steps, features = {}, {}, {}, []
+        bodies, verdicts, steps, features, compared = {}, {}, {}, [], {}
 
         def keep(store, key):
             def cb(msg):
@@ -33,6 +35,8 @@ class BodyDetectionTest(unittest.TestCase):
         rospy.Subscriber('evaluation/body', BodyVerdict, keep(verdicts, 'id'), queue_size=20)
         rospy.Subscriber('arm/step', StepResult, keep(steps, 'id'), queue_size=20)
         rospy.Subscriber('features', FeatureFrame, keep(features, None), queue_size=20)
+        rospy.Subscriber('body_detector/compare', BodyObservation, keep(compared, 'id'), queue_size=20)
+        status = rospy.Publisher('experiment/status', ExperimentStatus, queue_size=10, latch=True)
         pub = rospy.Publisher('arm/command', MotorCommand, queue_size=10)
         deadline = rospy.get_time() + TIMEOUT
         while pub.get_num_connections() == 0 and rospy.get_time() < deadline:
@@ -76,6 +80,19 @@ class BodyDetectionTest(unittest.TestCase):
         self.assertGreater(min(len(f.keypoints) for f in features), 500)
         self.assertTrue(all(f.processing_ms > 0 for f in features))
         self.assertTrue(all(len(f.descriptors) == 128 * len(f.keypoints) for f in features))
+
+        # No status yet: the compared matcher ran. In another phase it does not; in body acquisition again.
+        with cond:
+            self.assertTrue(cond.wait_for(lambda: all(i in compared for i in (2, 4)), TIMEOUT), sorted(compared))
+        for phase, probe, compares in (('jacobian_learning', 6, False), ('body_acquisition', 8, True)):
+            status.publish(ExperimentStatus(phase=phase, phases=['body_acquisition', 'jacobian_learning']))
+            rospy.sleep(1.0)  # the detector hears the status before the probe's frame
+            send(probe - 1, [math.radians(20), math.radians(90)], MotorCommand.ABSOLUTE)
+            send(probe, [math.radians(3), math.radians(-3)], MotorCommand.RELATIVE)
+            self.assertTrue(wait_body(probe), 'no body for command %d' % probe)
+            with cond:
+                got = cond.wait_for(lambda: probe in compared, 3.0)
+            self.assertEqual(got, compares, 'compared in %s: %s' % (phase, got))
 
 
 if __name__ == '__main__':
