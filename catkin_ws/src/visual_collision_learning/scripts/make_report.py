@@ -847,6 +847,53 @@ def bar_figure(m, path):
     return True
 
 
+# The Debian packages whose versions produced a run (dpkg-query; absent on a source install of ROS).
+PROVENANCE_PACKAGES = ['libopencv-dev', 'libvisp-dev', 'libbullet-dev', 'libeigen3-dev', 'libosmesa6-dev',
+                       'ros-core-dev', 'nodelet', 'ros-noetic-ros-base']
+
+
+def run_quietly(cmd):
+    """stdout of `cmd`, stripped, or None when it fails or is missing."""
+    import subprocess
+    try:
+        out = subprocess.run(cmd, capture_output=True, text=True, timeout=10)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return out.stdout.strip() if out.returncode == 0 else None
+
+
+def collect_provenance(scene):
+    """What produced the run, taken while it runs: the package's git commit, library versions, the scene."""
+    here = os.path.dirname(os.path.realpath(__file__))
+    source = os.path.dirname(here) if os.path.basename(here) == 'scripts' else here
+    commit = run_quietly(['git', '-C', source, 'describe', '--always', '--dirty', '--abbrev=12'])
+    versions = {}
+    for package in PROVENANCE_PACKAGES:
+        v = run_quietly(['dpkg-query', '-W', '-f=${Version}', package])
+        if v:
+            versions[package] = v
+    return {'commit': commit, 'versions': versions, 'scene': scene, 'cores': os.cpu_count()}
+
+
+def provenance_lines(p):
+    """The report's last section: commit, libraries, scene (a results dir from before provenance.json: nothing)."""
+    if not p:
+        return []
+    lines = ['| produced by | |', '|---|---|',
+             '| commit | %s |' % (p.get('commit') or 'not a git checkout'),
+             '| libraries | %s |' % (', '.join('%s %s' % kv for kv in sorted(p.get('versions', {}).items())) or '—'),
+             '| cores | %s |' % p.get('cores')]
+    scene = p.get('scene') or {}
+    arm, camera = scene.get('arm', {}), scene.get('camera', {})
+    if arm or camera:
+        lines.append('| scene | links %s m, q from %s to %s rad; camera %sx%s, f %s px, baseline %s m; %d obstacle(s) in the scene file; '
+                     'noise σ %s |' % (arm.get('link_length'), arm.get('q_min'), arm.get('q_max'), camera.get('width'),
+                                       camera.get('height'), camera.get('fx'), camera.get('baseline'),
+                                       len(scene.get('obstacles') or []),
+                                       (scene.get('simulation') or {}).get('pixel_noise_stddev')))
+    return lines
+
+
 def split_dirs(text):
     """'a, b,,c' -> ['a', 'b', 'c']: a comma-separated list of results dirs, which may be empty."""
     return [d.strip() for d in (text or '').split(',') if d.strip()]
@@ -873,6 +920,10 @@ def write_report(results_dir, m, compares, notes, body_figures, collision_figure
                   timing_table(m)):
         if table:
             lines += table + ['']
+    provenance_path = os.path.join(results_dir, 'provenance.json')
+    if os.path.exists(provenance_path):
+        with open(provenance_path) as f:
+            lines += provenance_lines(json.load(f)) + ['']
     if bar_figure(m, os.path.join(figures, 'paper_vs_ours.png')):
         lines += ['![paper vs ours](figures/paper_vs_ours.png)', '']
     if jacobian_figure(m, os.path.join(figures, 'jacobian_error.png')):
@@ -926,6 +977,11 @@ def as_node(args):
         [d for c in args.compare for d in split_dirs(c)]
     figures = os.path.join(results_dir, 'figures')
     os.makedirs(figures, exist_ok=True)
+    # Now, while the run runs: the commit and libraries of the code that produces it, and its scene.
+    provenance = collect_provenance(rospy.get_param('/evaluator/scene', {}))
+    with open(os.path.join(results_dir, 'provenance.json.tmp'), 'w') as f:
+        json.dump(provenance, f, indent=1)
+    os.replace(os.path.join(results_dir, 'provenance.json.tmp'), os.path.join(results_dir, 'provenance.json'))
     written = threading.Event()
     saved = []
 
