@@ -67,7 +67,8 @@ FeatureSet SiftExtractor::extract(const cv::Mat& image, double* detect_compute_m
     gray = view;
   }
   // OpenCV 4.6's SIFT always doubles its input first (octave -1), so on a half-resolution image it costs about a
-  // quarter and loses only the smallest, least repeatable keypoints; coordinates are mapped back to full resolution.
+  // quarter and loses the keypoints of that octave, the smallest; coordinates are mapped back to full resolution.
+  // On a fine texture those are most keypoints and the ones that match (the default scene: 3080 -> 1159).
   const double scale = params_.image_scale;
   double to_full_x = 1.0, to_full_y = 1.0;  // the resize factors actually applied (scale up to rounding), inverted
   if (scale < 1.0) {

@@ -16,8 +16,9 @@ struct SiftParams {
   double edge_threshold = 10.0;      ///< principal-curvature ratio limit; > 1
   double sigma = 1.6;                ///< Gaussian sigma of octave 0 [pixels]; in (0, 10]
   /// Factor the (ROI) image is resized by before detection; finite, in (0, 1]; 1 = full resolution. OpenCV's
-  /// SIFT doubles its input first, so 0.5 costs about a quarter of full resolution and drops the smallest,
-  /// least repeatable keypoints. Keypoints are still returned in full-image coordinates.
+  /// SIFT doubles its input first, so 0.5 costs about a quarter of full resolution and drops the smallest
+  /// keypoints (on a fine texture most of them, and the ones that match best). Keypoints are still returned in
+  /// full-image coordinates.
   double image_scale = 1.0;
   /// Detect only inside this rectangle [pixels]; an empty rectangle (the default) means the whole image.
   /// It must lie inside the image (checked per frame). Returned coordinates are full-image coordinates.
