@@ -18,9 +18,11 @@ import json
 import os
 import sys
 import threading
+import time
 
 import matplotlib
 matplotlib.use('Agg')
+import matplotlib.collections  # noqa: E402
 import matplotlib.lines  # noqa: E402
 import matplotlib.patches  # noqa: E402
 import matplotlib.patheffects  # noqa: E402
@@ -847,6 +849,552 @@ def bar_figure(m, path):
     return True
 
 
+# Figures drawn from the models a run leaves (results_dir/models/*.yml), beside metrics.json. Each figure function
+# returns None when it drew, else why not (a sentence for the report), and never raises on missing or bad input.
+MODEL_FORMATS = {'planner.yml': 'vcl_planner_model', 'jacobian.yml': 'vcl_jacobian_grid',
+                 'collision_features.yml': 'vcl_collision_features'}
+CONFUSION_FIGURE = 'collision_confusion.png'
+VALUE_FIGURE = 'value_function.png'
+JACOBIAN_GRID_FIGURE = 'jacobian_grid.png'
+COLLISION_FEATURES_FIGURE = 'collision_features_all.png'
+# The planner's discount: config/experiment.yaml's planner.value_iteration.gamma and the paper's (Sec. 4.4). The run
+# does not record it; it changes only the colours of value_function.png, not the steps or the greedy actions.
+PLANNER_GAMMA = 0.9
+PLANNER_ACTIONS = ['up', 'down', 'left', 'right']  # the planner's order, which is also its tie-break
+
+
+def load_model(results_dir, name):
+    """(models/<name> parsed, None) or (None, why not): missing, no PyYAML, unreadable or not of its format."""
+    path = os.path.join(results_dir, 'models', name)
+    if not os.path.isfile(path):
+        return None, 'no models/%s' % name
+    try:
+        import yaml
+    except ImportError:
+        return None, 'models/%s not read: no PyYAML (python3-yaml)' % name
+    try:
+        with open(path) as f:
+            data = yaml.load(f, Loader=getattr(yaml, 'CSafeLoader', yaml.SafeLoader))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as e:
+        return None, 'models/%s unreadable (%s)' % (name, str(e).splitlines()[0] if str(e) else type(e).__name__)
+    if not isinstance(data, dict) or data.get('format') != MODEL_FORMATS[name]:
+        return None, 'models/%s is not a %s file' % (name, MODEL_FORMATS[name])
+    return data, None
+
+
+def finite_number(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v)
+
+
+def confusion_panels(m):
+    """[(title, tp, fn, fp, tn)]: the paper's Table 1, then each place that metrics.json has (default recogniser)."""
+    p = PAPER['collision_detection']
+    panels = [('paper, Table 1\n(real images, one place)', p['tp'], p['fn'], p['fp'], p['tn'])]
+    for key, place in [('collision_detection', 'place A, where collision was learned'),
+                       ('collision_detection_moved', 'place B, 0.2 m away (never seen)')]:
+        c = m.get(key)
+        if not isinstance(c, dict) or not all(isinstance(c.get(k), int) and c[k] >= 0 for k in ('tp', 'fn', 'fp', 'tn')):
+            continue
+        panels.append(('ours, %s\n%s recogniser' % (place, c.get('recognizer') or '?'),
+                       c['tp'], c['fn'], c['fp'], c['tn']))
+    return panels
+
+
+def collision_confusion_figure(m, path):
+    """figures/collision_confusion.png: Table 1's confusion matrix (recognised as x truth), the paper's beside ours
+    at each obstacle place; each column (the truth) coloured by its fraction."""
+    panels = confusion_panels(m)
+    if len(panels) < 2:
+        return 'not drawn: no `collision_detection` or `collision_detection_moved` counts in metrics.json'
+    fig, axes = plt.subplots(1, len(panels), figsize=(3.6 * len(panels), 3.9), squeeze=False)
+    for ax, (title, tp, fn, fp, tn) in zip(axes[0], panels):
+        counts = np.array([[tp, fp], [fn, tn]], dtype=float)
+        columns = counts.sum(axis=0)
+        frac = np.divide(counts, columns, out=np.full_like(counts, np.nan), where=columns > 0)
+        ax.imshow(np.nan_to_num(frac, nan=0.0), cmap='Blues', vmin=0, vmax=1)
+        for r in range(2):
+            for c in range(2):
+                text = '%d / %d\n%s' % (counts[r, c], columns[c], '—' if np.isnan(frac[r, c]) else
+                                        '%.1f %%' % (100 * frac[r, c]))
+                ax.text(c, r, text, ha='center', va='center', fontsize=10,
+                        color='white' if np.nan_to_num(frac[r, c]) > 0.6 else 'black')
+        ax.set_xticks([0, 1], ['collision', 'no collision'])
+        ax.set_yticks([0, 1], ['collision', 'no\ncollision'])
+        ax.set_xlabel('truth (arm within contact distance)', fontsize=8)
+        ax.set_ylabel('recognised as', fontsize=8)
+        ax.tick_params(labelsize=8, length=0)
+        tpr = tp / (tp + fn) if tp + fn else None
+        fpr = fp / (fp + tn) if fp + tn else None
+        ax.set_title('%s\nrecognised %s, false alarms %s' % (title, pct(tpr), pct(fpr)), fontsize=8)
+    fig.suptitle('Collision detection (paper Table 1): recognised as (rows) against the truth (columns); '
+                 'targets: recognised ≥ %s, false alarms ≤ %s' % (pct(COLLISION_TARGETS['tpr']),
+                                                                  pct(COLLISION_TARGETS['fpr'])), fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return None
+
+
+def planner_grid(model):
+    """(x_min, x_max, y_min, y_max, m1, m2) of a planner model, None when malformed."""
+    g = model.get('grid') if isinstance(model, dict) else None
+    if not isinstance(g, dict):
+        return None
+    x_min, x_max, y_min, y_max, m1, m2 = (g.get(k) for k in ('x_min', 'x_max', 'y_min', 'y_max', 'm1', 'm2'))
+    if not all(finite_number(v) for v in (x_min, x_max, y_min, y_max)) or not (x_min < x_max and y_min < y_max):
+        return None
+    if not (isinstance(m1, int) and isinstance(m2, int) and 2 <= m1 <= 1024 and 2 <= m2 <= 1024):
+        return None
+    return float(x_min), float(x_max), float(y_min), float(y_max), m1, m2
+
+
+def planner_neighbour(m1, m2, cell, action):
+    """GridPlanner's neighbour(): cell i + m1 j, up is -y (the image's v), None at the border."""
+    i, j = cell % m1, cell // m1
+    di, dj = {'up': (0, -1), 'down': (0, 1), 'left': (-1, 0), 'right': (1, 0)}[action]
+    if not (0 <= i + di < m1 and 0 <= j + dj < m2):
+        return None
+    return (i + di) + m1 * (j + dj)
+
+
+def planner_steps(m1, m2, target, blocked):
+    """The fewest steps from each cell to `target` over the transitions not in `blocked` (a set of (cell, action)),
+    -1 where none leads there, and the greedy action of each cell (None at the target and where unreachable): what
+    GridPlanner::solve() and greedy() give, V(s) = -(1 - gamma^d) / (1 - gamma)."""
+    n = m1 * m2
+    steps = np.full(n, -1, dtype=int)
+    steps[target] = 0
+    queue = [target]
+    for to in queue:  # breadth-first back from the target
+        for action in PLANNER_ACTIONS:
+            # The cell from which `action` leads to `to`: the opposite neighbour of `to`.
+            opposite = {'up': 'down', 'down': 'up', 'left': 'right', 'right': 'left'}[action]
+            frm = planner_neighbour(m1, m2, to, opposite)
+            if frm is None or steps[frm] >= 0 or (frm, action) in blocked:
+                continue
+            steps[frm] = steps[to] + 1
+            queue.append(frm)
+    greedy = [None] * n
+    for c in range(n):
+        if c == target or steps[c] < 0:
+            continue
+        best = None
+        for action in PLANNER_ACTIONS:
+            to = planner_neighbour(m1, m2, c, action)
+            if to is None or (c, action) in blocked or steps[to] < 0:
+                continue
+            if best is None or steps[to] < steps[best[1]]:
+                best = (action, to)
+        greedy[c] = best[0] if best else None
+    return steps, greedy
+
+
+def planner_blocked(model, n):
+    """{(cell, action)} of a planner model's blocked transitions and how many entries were malformed."""
+    out, bad = set(), 0
+    for b in model.get('blocked') or []:
+        if isinstance(b, dict) and isinstance(b.get('cell'), int) and 0 <= b['cell'] < n and \
+                b.get('action') in PLANNER_ACTIONS:
+            out.add((b['cell'], b['action']))
+        else:
+            bad += 1
+    return out, bad
+
+
+def faded(image):
+    """A camera image as a light grey background, so that colours drawn over it read."""
+    img = np.asarray(image, dtype=float)
+    if img.dtype.kind in 'ui' or img.max() > 1.0:
+        img = img / 255.0
+    grey = img if img.ndim == 2 else img[..., :3].mean(axis=2)
+    return 0.45 + 0.5 * grey
+
+
+def box_mean(mask, k):
+    """The mean of `mask` over the (2k + 1)^2 window around each pixel (zero outside the image)."""
+    c = np.pad(np.cumsum(np.cumsum(np.pad(mask.astype(float), k), axis=0), axis=1), ((1, 0), (1, 0)))
+    n = 2 * k + 1
+    return (c[n:, n:] - c[:-n, n:] - c[n:, :-n] + c[:-n, :-n]) / (n * n)
+
+
+def obstacle_mask(figures):
+    """(mask, None) of the pixels where the avoidance demo's camera image differs from the reaching demo's, or (None,
+    why not). Both demos start at the same posture towards the same target, so what differs is the obstacle at
+    place B (pixel noise, sparse, is smoothed away)."""
+    images = []
+    for phase in ('reaching', 'avoidance'):
+        image, why = reach_camera_image(figures, phase)
+        if image is None:
+            return None, why
+        img = np.asarray(image, dtype=float)
+        images.append((img / 255.0 if img.max() > 1.0 else img)[..., :3] if img.ndim == 3 else img[..., None])
+    a, b = images
+    if a.shape != b.shape:
+        return None, 'the two demo images differ in size'
+    mask = box_mean(np.abs(a - b).max(axis=2) > 0.1, 4) > 0.5
+    if not mask.any():
+        return None, 'the two demo images do not differ'
+    if mask.mean() > 0.25:
+        return None, 'the two demo images differ too widely (the demos did not start alike)'
+    return mask, None
+
+
+def value_function_figure(m, results_dir, figures, path):
+    """figures/value_function.png: the planner's value function on its image grid, towards each phase's demo target:
+    reaching without blocked transitions (the free model, Eq. 5), avoidance with those models/planner.yml holds (the
+    static model, Eq. 6), each over its demo's camera image, with the greedy action of each cell and the demo path."""
+    model, why = load_model(results_dir, 'planner.yml')
+    if model is None:
+        return 'not drawn: %s' % why
+    grid = planner_grid(model)
+    if grid is None:
+        return 'not drawn: models/planner.yml has no valid grid'
+    x_min, x_max, y_min, y_max, m1, m2 = grid
+    n = m1 * m2
+    blocked, bad = planner_blocked(model, n)
+    w, h = (x_max - x_min) / m1, (y_max - y_min) / m2
+    panels = []
+    for phase, name, figure in REACH_PHASES:
+        goals = reach_goals(m.get(phase))
+        demo = goals[0] if goals and goals[0].get('demo', True) else None
+        target = points_px([demo.get('target_px')]) if demo else np.full((1, 2), np.nan)
+        if not np.isfinite(target).all():
+            continue
+        tx, ty = target[0]
+        if not (x_min <= tx <= x_max and y_min <= ty <= y_max):
+            continue
+        cell = min(m1 - 1, int((tx - x_min) / w)) + m1 * min(m2 - 1, int((ty - y_min) / h))
+        panels.append((phase, name, figure, demo, target[0], cell, blocked if phase == 'avoidance' else set()))
+    if not panels:
+        return 'not drawn: no demo target inside the planner\'s grid in metrics.json (no reaching or avoidance goals)'
+    floor = -1.0 / (1.0 - PLANNER_GAMMA)
+    x_lim = (x_min - 0.25 * w, x_max + 0.25 * w)
+    y_lim = (y_max + 0.25 * h, y_min - 0.25 * h)
+    panel_w = 6.4
+    fig, axes = plt.subplots(1, len(panels), figsize=(panel_w * len(panels) + 1.4,
+                                                     panel_w * (y_lim[0] - y_lim[1]) / (x_lim[1] - x_lim[0]) + 1.5),
+                             squeeze=False)
+    image_mesh = None
+    obstacle, why_no_obstacle = obstacle_mask(figures)
+    for ax, (phase, name, figure, demo, target, goal, blocks) in zip(axes[0], panels):
+        image, why_blank = reach_camera_image(figures, phase)
+        if image is not None:
+            ax.imshow(faded(image), cmap='gray', vmin=0, vmax=1)
+            source = 'over the demo\'s camera image'
+        else:
+            source = '%s: no image under it' % why_blank
+        steps, greedy = planner_steps(m1, m2, goal, blocks)
+        value = np.where(steps >= 0, -(1 - PLANNER_GAMMA ** np.maximum(steps, 0)) / (1 - PLANNER_GAMMA), floor)
+        xs, ys = np.linspace(x_min, x_max, m1 + 1), np.linspace(y_min, y_max, m2 + 1)
+        image_mesh = ax.pcolormesh(xs, ys, value.reshape(m2, m1), cmap='viridis', vmin=floor, vmax=0, alpha=0.55,
+                                   edgecolors='white', linewidth=0.4, zorder=1)
+        for c in range(n):
+            cx, cy = x_min + (c % m1 + 0.5) * w, y_min + (c // m1 + 0.5) * h
+            label = '%d' % steps[c] if steps[c] >= 0 else '∞'
+            ax.text(cx - 0.3 * w, cy - 0.28 * h, label, fontsize=6, ha='left', va='top', color='black', zorder=3)
+            if greedy[c]:
+                dx, dy = {'up': (0, -1), 'down': (0, 1), 'left': (-1, 0), 'right': (1, 0)}[greedy[c]]
+                ax.annotate('', xy=(cx + 0.32 * w * dx, cy + 0.32 * h * dy), xytext=(cx - 0.12 * w * dx, cy - 0.12 * h * dy),
+                            arrowprops=dict(arrowstyle='-|>', color='white', lw=1.0, mutation_scale=7), zorder=3)
+        for c, action in sorted(blocks):  # a red bar inside the cell the blocked move leaves, along the edge it crosses
+            cx, cy = x_min + (c % m1 + 0.5) * w, y_min + (c // m1 + 0.5) * h
+            dx, dy = {'up': (0, -1), 'down': (0, 1), 'left': (-1, 0), 'right': (1, 0)}[action]
+            ex, ey = cx + 0.4 * w * dx, cy + 0.4 * h * dy
+            if dx:
+                ax.plot([ex, ex], [cy - 0.42 * h, cy + 0.42 * h], color='red', lw=3, solid_capstyle='butt', zorder=4)
+            else:
+                ax.plot([cx - 0.42 * w, cx + 0.42 * w], [ey, ey], color='red', lw=3, solid_capstyle='butt', zorder=4)
+        if phase == 'avoidance' and image is not None:
+            if obstacle is not None:
+                ax.contour(obstacle.astype(float), levels=[0.5], colors='orangered', linewidths=2.0,
+                           linestyles='--', zorder=4)
+                source += '; obstacle at place B orange'
+            else:
+                source += '; obstacle not shown: %s' % why_no_obstacle
+        path_pts = points_px(demo.get('path_px'))
+        if len(path_pts):
+            ax.plot(path_pts[:, 0], path_pts[:, 1], color='limegreen', lw=1.5, marker='o', markersize=3,
+                    markeredgecolor='darkgreen', zorder=5,
+                    path_effects=[matplotlib.patheffects.withStroke(linewidth=3, foreground='black')])
+        ax.plot(target[0], target[1], marker='o', markersize=12, markerfacecolor='none', markeredgecolor='black',
+                markeredgewidth=1.6, linestyle='none', zorder=6)
+        ax.plot(target[0], target[1], marker='x', markersize=8, color='black', markeredgewidth=1.6, linestyle='none',
+                zorder=6)
+        ax.set_xlim(*x_lim)
+        ax.set_ylim(*y_lim)
+        ax.set_aspect('equal')
+        ax.set_xlabel('u [px]', fontsize=8)
+        ax.set_ylabel('v [px]', fontsize=8)
+        ax.tick_params(labelsize=7)
+        unreachable = int((steps < 0).sum())
+        ax.set_title('%s (paper %s): %s, %d cells cut off\n(%s)' % (
+            name[0].upper() + name[1:], figure,
+            'no blocked transition (free model)' if phase != 'avoidance' else
+            '%d blocked transitions (planner.yml, end of run)' % len(blocks), unreachable, source), fontsize=8)
+    fig.subplots_adjust(left=0.05, right=0.9, bottom=0.1, top=0.86, wspace=0.12)
+    cax = fig.add_axes([0.915, 0.2, 0.012, 0.6])
+    fig.colorbar(image_mesh, cax=cax, label='V(s), γ = %g (%g: the target cannot be reached)' % (PLANNER_GAMMA, floor))
+    handles = [matplotlib.lines.Line2D([], [], color='red', lw=3, label='blocked transition (inside the cell it leaves)'),
+               matplotlib.lines.Line2D([], [], color='white', marker='>', markeredgecolor='grey', lw=1,
+                                       label='greedy action'),
+               matplotlib.lines.Line2D([], [], color='limegreen', marker='o', markersize=4, markeredgecolor='darkgreen',
+                                       label='demo: body positions'),
+               matplotlib.lines.Line2D([], [], linestyle='none', marker='$\\otimes$', markersize=10, color='black',
+                                       label='demo target'),
+               matplotlib.lines.Line2D([], [], linestyle='none', marker='$3$', markersize=6, color='black',
+                                       label='steps to the target'),
+               matplotlib.lines.Line2D([], [], color='orangered', lw=2, linestyle='--',
+                                       label='obstacle (avoidance image minus reaching image)')]
+    fig.legend(handles=handles, loc='lower center', ncol=6, fontsize=7, frameon=False)
+    fig.suptitle('The planner\'s value function on its %d x %d image grid towards the demo target (paper Sec. 3.4, '
+                 'Eq. 7-8)%s' % (m1, m2, '; %d malformed blocked entries skipped' % bad if bad else ''), fontsize=10)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return None
+
+
+def jacobian_cells(model):
+    """(spec (n1, n2, q_min, q_max), {(i, j): cell dict with a finite 2x2 J array}) of a Jacobian grid, None when
+    its spec is malformed."""
+    spec = model.get('spec')
+    if not isinstance(spec, dict):
+        return None
+    n1, n2, q_min, q_max = spec.get('n1'), spec.get('n2'), spec.get('q_min'), spec.get('q_max')
+    if not (isinstance(n1, int) and isinstance(n2, int) and n1 >= 2 and n2 >= 2):
+        return None
+    if not all(isinstance(q, list) and len(q) == 2 and all(finite_number(v) for v in q) for q in (q_min, q_max)):
+        return None
+    if not (q_min[0] < q_max[0] and q_min[1] < q_max[1]):
+        return None
+    cells = {}
+    for c in model.get('cells') or []:
+        if not isinstance(c, dict) or not isinstance(c.get('i'), int) or not isinstance(c.get('j'), int):
+            continue
+        J = c.get('J')
+        ok = c.get('valid') and isinstance(J, list) and len(J) == 4 and all(finite_number(v) for v in J)
+        cells[(c['i'], c['j'])] = dict(c, J=np.array(J, dtype=float).reshape(2, 2) if ok else None)
+    return (n1, n2, np.array(q_min, dtype=float), np.array(q_max, dtype=float)), cells
+
+
+def jacobian_grid_figure(results_dir, path):
+    """figures/jacobian_grid.png: the learned J's two columns at each node of joint space, as the image motion one
+    radian of each joint gives (drawn as on the camera image: v down), over the cell's own fit residual [px]."""
+    model, why = load_model(results_dir, 'jacobian.yml')
+    if model is None:
+        return 'not drawn: %s' % why
+    parsed = jacobian_cells(model)
+    if parsed is None:
+        return 'not drawn: models/jacobian.yml has no valid spec'
+    (n1, n2, q_min, q_max), cells = parsed
+    step = (q_max - q_min) / np.array([n1 - 1, n2 - 1])
+    valid = {k: c for k, c in cells.items() if c['J'] is not None and 0 <= k[0] < n1 and 0 <= k[1] < n2}
+    if not valid:
+        return 'not drawn: models/jacobian.yml has no valid cell'
+    residual = np.full((n2, n1), np.nan)
+    for (i, j), c in valid.items():
+        if finite_number(c.get('residual_rms_px')):
+            residual[j, i] = c['residual_rms_px']
+    fig, ax = plt.subplots(figsize=(8.6, 7.4))
+    q1_edges = q_min[0] + (np.arange(n1 + 1) - 0.5) * step[0]
+    q2_edges = q_min[1] + (np.arange(n2 + 1) - 0.5) * step[1]
+    mesh = ax.pcolormesh(q1_edges, q2_edges, np.ma.masked_invalid(residual), cmap='Greys', vmin=0,
+                         vmax=max(1.0, np.nanmax(residual) if np.isfinite(residual).any() else 1.0), alpha=0.6,
+                         edgecolors='white', linewidth=0.5)
+    keys = sorted(valid)
+    q = np.array([q_min + np.array(k) * step for k in keys])
+    J = np.array([valid[k]['J'] for k in keys])
+    longest = max(np.linalg.norm(J[:, :, 0], axis=1).max(), np.linalg.norm(J[:, :, 1], axis=1).max())
+    scale = longest / 0.36  # the longest column 0.36 in long, about half a cell
+    # angles='uv': the arrows point in the image plane's directions whatever the axes' aspect; -v so that down on
+    # the camera image is down here.
+    for col, colour, label in [(0, 'tab:red', '∂x/∂q1 (joint 1)'), (1, 'tab:blue', '∂x/∂q2 (joint 2)')]:
+        quiver = ax.quiver(q[:, 0], q[:, 1], J[:, 0, col], -J[:, 1, col], color=colour, angles='uv',
+                           scale_units='inches', scale=scale, width=0.004, label=label, zorder=3)
+    key = float('%.1g' % (longest / 2))
+    ax.quiverkey(quiver, 0.8, -0.095, key, 'scale: %g px/rad' % key, labelpos='E', coordinates='axes',
+                 color='black', fontproperties={'size': 8})
+    invalid = [(i, j) for i in range(n1) for j in range(n2) if (i, j) not in valid]
+    if invalid:
+        iq = np.array([q_min + np.array(k) * step for k in invalid])
+        ax.plot(iq[:, 0], iq[:, 1], linestyle='none', marker='x', color='black', markersize=7,
+                label='cell without a valid J (%d)' % len(invalid), zorder=4)
+    ax.set_xlim(q1_edges[0], q1_edges[-1])
+    ax.set_ylim(q2_edges[0], q2_edges[-1])
+    ax.set_xlabel('q1 [rad]')
+    ax.set_ylabel('q2 [rad]')
+    updates = sum(c.get('online_updates') or 0 for c in cells.values() if isinstance(c.get('online_updates'), int))
+    samples = [c['samples'] for c in valid.values() if isinstance(c.get('samples'), int)]
+    ax.set_title('Learned image Jacobian J(q) (paper Sec. 3.2, Eq. 4): at each node the body\'s image motion per '
+                 'radian\nof each joint, drawn as on the camera image (v down); %d / %d cells valid, %s samples a '
+                 'cell, %d online updates' % (
+                     len(valid), n1 * n2, '%d-%d' % (min(samples), max(samples)) if samples else '?', updates),
+                 fontsize=9)
+    fig.colorbar(mesh, ax=ax, fraction=0.04, pad=0.02, label='residual of the cell\'s least-squares fit, RMS [px]')
+    ax.legend(loc='upper left', bbox_to_anchor=(0.0, -0.07), ncol=3, fontsize=8, frameon=False)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return None
+
+
+def collision_features_figure(results_dir, figures, path):
+    """figures/collision_features_all.png: every feature models/collision_features.yml holds (paper Fig. 8(b)), a
+    red circle of its SIFT size, and the body position it was memorised at, over the reaching demo's camera image
+    (no obstacle in it: the learning place's box is in no saved image)."""
+    model, why = load_model(results_dir, 'collision_features.yml')
+    if model is None:
+        return 'not drawn: %s (the learner memorised no feature, or the run predates the file)' % why
+    entries = [e for e in model.get('entries') or [] if isinstance(e, dict) and finite_number(e.get('x')) and
+               finite_number(e.get('y'))]
+    if not entries:
+        return 'not drawn: models/collision_features.yml holds no feature'
+    xy = np.array([[e['x'], e['y']] for e in entries], dtype=float)
+    size = np.array([e['size'] if finite_number(e.get('size')) else 2.0 for e in entries], dtype=float)
+    body = points_px([e.get('body') for e in entries])
+    body = body[np.isfinite(body).all(axis=1)]
+    image, why_blank = reach_camera_image(figures, 'reaching')
+    if image is None:
+        w, h = (int(np.ceil(max(1.0, v) * 1.05)) for v in np.vstack([xy, body]).max(axis=0))
+        background, source = np.ones((h, w)), '%s: a blank image' % why_blank
+    else:
+        background, source = faded(image), 'over the reaching demo\'s camera image, which has no obstacle'
+        h, w = background.shape[:2]
+    fig, ax = plt.subplots(figsize=(8, 8.0 * h / w + 1.0))
+    ax.imshow(background, cmap='gray', vmin=0, vmax=1)
+    # Radius half the SIFT size (as the debug images draw them), at least 2 px to stay visible.
+    ax.add_collection(matplotlib.collections.PatchCollection(
+        [matplotlib.patches.Circle(p, max(2.0, r / 2)) for p, r in zip(xy, size)], facecolors='none',
+        edgecolors='red', linewidths=0.7, alpha=0.8, zorder=2))
+    if len(body):
+        ax.scatter(body[:, 0], body[:, 1], s=6, color='limegreen', edgecolors='darkgreen', linewidths=0.3, zorder=3)
+    ax.set_xlim(-0.5, w - 0.5)
+    ax.set_ylim(h - 0.5, -0.5)
+    ax.set_xlabel('u [px]', fontsize=8)
+    ax.set_ylabel('v [px]', fontsize=8)
+    ax.tick_params(labelsize=7)
+    handles = [matplotlib.lines.Line2D([], [], linestyle='none', marker='o', markerfacecolor='none',
+                                       markeredgecolor='red', label='collision-relevant feature (circle: SIFT size)'),
+               matplotlib.lines.Line2D([], [], linestyle='none', marker='o', markersize=4, color='limegreen',
+                                       markeredgecolor='darkgreen', label='body position when it was memorised')]
+    ax.legend(handles=handles, loc='upper center', bbox_to_anchor=(0.5, -0.09), ncol=2, fontsize=7, frameon=False)
+    ax.set_title('All acquired collision-relevant features (paper Fig. 8(b)): %d in models/collision_features.yml\n'
+                 '(%s)' % (len(entries), source), fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return None
+
+
+def safely(draw, *args):
+    """draw(*args), a figure function: None when drawn, else why not; an unforeseen error in its input becomes the
+    reason instead of costing the whole report."""
+    try:
+        return draw(*args)
+    except Exception as e:  # noqa: BLE001 - a picture never ends the report
+        plt.close('all')
+        return 'not drawn: %s (%s)' % (type(e).__name__, e)
+
+
+def remove_stale(figures, name):
+    """Removes figures/<name> left by an earlier report of this results dir, when this one does not draw it."""
+    try:
+        os.remove(os.path.join(figures, name))
+    except OSError:
+        pass
+
+
+def figure_lines(why_not, name, alt, caption, figures):
+    """The markdown of one figure: the image and its one-line caption, or why it was not drawn (and no stale copy)."""
+    if why_not:
+        remove_stale(figures, name)
+        return ['**figures/%s**: %s.' % (name, why_not)]
+    return ['![%s](figures/%s)' % (alt, name), '', '*%s*' % caption]
+
+
+def jacobian_figure_lines(m, results_dir, figures):
+    """Under the Jacobian table: figures/jacobian_error.png (from metrics.json) and figures/jacobian_grid.png (from
+    models/jacobian.yml), or why each is missing."""
+    lines = []
+    if jacobian_figure(m, os.path.join(figures, 'jacobian_error.png')):
+        lines += ['![Jacobian error over the grid](figures/jacobian_error.png)', '',
+                  '*Relative error of each cell\'s learned J against the true Jacobian (no paper figure; Sec. 4.2).*']
+    else:
+        remove_stale(figures, 'jacobian_error.png')
+        lines += ['**figures/jacobian_error.png**: not drawn: no `jacobian.cell_rel_error` in metrics.json.']
+    lines.append('')
+    lines += figure_lines(
+        safely(jacobian_grid_figure, results_dir, os.path.join(figures, JACOBIAN_GRID_FIGURE)), JACOBIAN_GRID_FIGURE,
+        'the learned image Jacobian over joint space',
+        'The learned J(q) (no paper figure; Sec. 3.2, Eq. 4): at each grid node the image motion of the body for one '
+        'radian of joint 1 (red) and joint 2 (blue), drawn as on the camera image, over the residual of the cell\'s '
+        'fit in px.', figures)
+    return lines
+
+
+def collision_figure_lines(m, results_dir, figures):
+    """After the Table 1 tables: figures/collision_confusion.png and figures/collision_features_all.png."""
+    why_not = safely(collision_confusion_figure, m, os.path.join(figures, CONFUSION_FIGURE))
+    lines = figure_lines(why_not, CONFUSION_FIGURE, 'collision detection confusion matrices',
+                         'Confusion matrices of collision detection (paper Table 1): the paper\'s beside ours at '
+                         'the learning place A and the moved place B, default recogniser, each column coloured by '
+                         'its share of the truth.', figures)
+    why_not = safely(collision_features_figure, results_dir, figures, os.path.join(figures, COLLISION_FEATURES_FIGURE))
+    lines += [''] + figure_lines(why_not, COLLISION_FEATURES_FIGURE, 'all acquired collision-relevant features',
+                                 'All acquired collision-relevant features (paper Fig. 8(b)), red circles of their '
+                                 'SIFT size, and the body positions they were memorised at, green.', figures)
+    return lines + ['']
+
+
+def value_function_lines(m, results_dir, figures):
+    """After the reaching and avoidance figures: figures/value_function.png, or why not."""
+    return figure_lines(safely(value_function_figure, m, results_dir, figures, os.path.join(figures, VALUE_FIGURE)),
+                        VALUE_FIGURE, 'the planner\'s value function with its blocked transitions',
+                        'The planner\'s value function towards each demo\'s target (no paper figure; Sec. 3.4, Eq. '
+                        '7-8, the plan behind Fig. 9 and 10): steps to go in each cell, its greedy action white, the '
+                        'blocked transitions red, over the demo\'s camera image, the obstacle at place B dashed '
+                        'orange.', figures) + ['']
+
+
+# The Figures list at the end of the report: each file, what in the paper it stands for.
+PAPER_COUNTERPART = [
+    ('body_detection_*.png', 'Fig. 1, 2 and 7, in part: one after-frame with its SIFT keypoints (blue matched, red '
+                             'unmatched) and the body cluster; not Fig. 2\'s before/after pair with its matches'),
+    (TRACKING_FIGURE, 'none (diagnostic; Sec. 5 notes the paper\'s body point wanders over the arm)'),
+    ('paper_vs_ours.png', 'Sec. 4.2 body extraction rates and Table 2'),
+    ('jacobian_error.png', 'none (Sec. 4.2 gives no figure of the Jacobian grid; ours against the true Jacobian)'),
+    (JACOBIAN_GRID_FIGURE, 'none (Sec. 3.2, Eq. 4: the learned grid itself)'),
+    (CONFUSION_FIGURE, 'Table 1'),
+    ('collision_features_*.png', 'Fig. 4 (features that emerged at a collision, live from the learner)'),
+    (COLLISION_FEATURES_FIGURE, 'Fig. 8(b), all acquired collision-relevant features'),
+    (VALUE_FIGURE, 'none (Sec. 3.4, Eq. 7-8; shows why Fig. 10 detours)'),
+    ('reaching.png', 'Fig. 9'),
+    ('avoidance.png', 'Fig. 10'),
+    ('reaching_camera.png, avoidance_camera.png', 'the camera images under Fig. 9 and 10'),
+]
+
+
+def figures_list(figures, report_lines):
+    """The report's Figures list: each figure this report shows (the camera images: each in figures/), its paper
+    counterpart; the absent ones said."""
+    import fnmatch
+    import re
+    shown = set(re.findall(r'\]\(figures/([^)]+)\)', '\n'.join(report_lines)))
+    lines = ['## Figures', '']
+    for pattern, counterpart in PAPER_COUNTERPART:
+        names = set()
+        for p in pattern.split(', '):
+            if p.endswith('_camera.png'):  # the evaluator's, drawn on, not shown
+                names.update(os.path.basename(f) for f in glob.glob(os.path.join(figures, p)))
+            else:
+                names.update(fnmatch.filter(shown, p))
+        names = sorted(names)
+        present = ', '.join('figures/%s' % n for n in names) if names else '%s: not in this run' % pattern
+        lines.append('- %s: %s.' % (present, counterpart))
+    lines += ['', 'Fig. 3, 5 and 6 of the paper are diagrams (the idea of collision features, the processing flow, the '
+              'experimental system): no run data stands for them.']
+    return lines
+
+
 # The Debian packages whose versions produced a run (dpkg-query; absent on a source install of ROS).
 PROVENANCE_PACKAGES = ['libopencv-dev', 'libvisp-dev', 'libbullet-dev', 'libeigen3-dev', 'libosmesa6-dev',
                        'ros-core-dev', 'nodelet', 'ros-noetic-ros-base']
@@ -916,7 +1464,9 @@ def write_report(results_dir, m, compares, notes, body_figures, collision_figure
     tracking = body_tracking_table(m, compares)
     figure = body_tracking_figure_lines(m, figures)
     for table in (body_table(m), matching_table(m, compares), tracking + [''] + figure if figure else tracking,
-                  jacobian_table(m, compares), collision_tables(m), reach_section(m, compares, figures),
+                  jacobian_table(m, compares) + [''] + jacobian_figure_lines(m, results_dir, figures),
+                  collision_tables(m) + collision_figure_lines(m, results_dir, figures),
+                  reach_section(m, compares, figures) + value_function_lines(m, results_dir, figures),
                   timing_table(m)):
         if table:
             lines += table + ['']
@@ -926,12 +1476,18 @@ def write_report(results_dir, m, compares, notes, body_figures, collision_figure
             lines += provenance_lines(json.load(f)) + ['']
     if bar_figure(m, os.path.join(figures, 'paper_vs_ours.png')):
         lines += ['![paper vs ours](figures/paper_vs_ours.png)', '']
-    if jacobian_figure(m, os.path.join(figures, 'jacobian_error.png')):
-        lines += ['![Jacobian error over the grid](figures/jacobian_error.png)', '']
     for name in body_figures:
         lines += ['![body detection: matched blue, unmatched red, body cluster outlined](figures/%s)' % name]
+    if body_figures:
+        lines += ['', '*Body detection (paper Fig. 1, 2 and 7, in part): one after-frame, its SIFT keypoints blue '
+                  'where matched to the frame before the command and red where not, the body cluster yellow, its '
+                  'position green; the before-frame and the match lines of Fig. 2 are not drawn.*', '']
     for name in collision_figures:
         lines += ['![collision: emerged red, dropped as noise grey, memorised yellow, recognised magenta](figures/%s)' % name]
+    if collision_figures:
+        lines += ['', '*Collision features as the learner memorised them (paper Fig. 4): emerged red, dropped as noise '
+                  'grey, memorised yellow, recognised magenta.*', '']
+    lines += figures_list(figures, lines) + ['']
     path = os.path.join(results_dir, 'report.md')
     with open(path + '.tmp', 'w') as f:
         f.write('\n'.join(lines) + '\n')
@@ -1020,9 +1576,14 @@ def as_node(args):
     rospy.Subscriber('body', BodyObservation, on_body, queue_size=20)
     rospy.Subscriber('body_detector/debug_image', Image, on_debug, queue_size=2, buff_size=2 ** 24)
     rospy.Subscriber('evaluation/written', String, lambda m: written.set(), queue_size=1)
-    if not written.wait(timeout):
-        rospy.logfatal('report: no metrics.json within %.0f s', timeout)
-        sys.exit(1)
+    # Short waits, so that Ctrl-C (rospy's shutdown) ends the node at once instead of roslaunch escalating.
+    deadline = time.monotonic() + timeout
+    while not written.wait(0.2):
+        if rospy.is_shutdown():
+            return
+        if time.monotonic() > deadline:
+            rospy.logfatal('report: no metrics.json within %.0f s', timeout)
+            sys.exit(1)
     with open(os.path.join(results_dir, 'metrics.json')) as f:
         m = json.load(f)
     # Read after our own run: a compare run launched beside this one may have finished meanwhile.
