@@ -95,7 +95,9 @@ class RecordingProgress : public ProgressPort {
   void report(const Progress& p) override { reports.push_back(p); }
   void info(const std::string& line) override { lines.push_back(line); }
   void warn(const std::string& line) override { warnings.push_back(line); }
+  double seconds() const override { return now_s; }  // still: no pace in the lines unless a test moves it
   std::vector<Progress> reports;
+  double now_s = 0.0;
   std::vector<std::string> lines, warnings;
 };
 

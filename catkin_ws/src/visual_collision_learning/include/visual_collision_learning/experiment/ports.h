@@ -121,6 +121,8 @@ class ProgressPort {
   /// One console line for people.
   virtual void info(const std::string& line) = 0;
   virtual void warn(const std::string& line) = 0;
+  /// Seconds on a steady clock, for the pace in the console lines (ProgressRate); a test's port may stop it.
+  virtual double seconds() const;
 };
 
 /// One goal of the planner's `reach` action, as it ended.

@@ -242,12 +242,13 @@ void AvoidancePhase::run(PhaseContext& context) {
                         std::to_string(attempts) + " draws");
 
   int successes = 0;
+  const ProgressRate pace(context.progress);  // from the first goal: laying the trials out is quick
   for (const Goal& goal : goals) {
     // An ABSOLUTE move sweeps the straight joint path and would stop at the box: reposition without it.
     clearWorkspace(context);
     context.arm.move(goal.start, ArmPort::Mode::kAbsolute);
     context.scene->setObstacles({box});
-    successes += sendReachGoal(context, progress, goal.probe_set, goal.target_px, goals_config).success ? 1 : 0;
+    successes += sendReachGoal(context, progress, goal.probe_set, goal.target_px, goals_config, pace).success ? 1 : 0;
   }
   clearWorkspace(context);
   context.progress.info("[avoidance] " + std::to_string(successes) + "/" + std::to_string(progress.total) +

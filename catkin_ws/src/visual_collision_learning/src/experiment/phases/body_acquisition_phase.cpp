@@ -2,6 +2,7 @@
 
 #include "visual_collision_learning/common/config_error.h"
 #include "visual_collision_learning/experiment/observation_window.h"
+#include "visual_collision_learning/experiment/progress_rate.h"
 
 #include <cstdio>
 
@@ -42,6 +43,7 @@ void BodyAcquisitionPhase::run(PhaseContext& context) {
   context.progress.report(progress);
   std::uint32_t found = 0;
   ObservationWindow window(context.commands_in_flight);  // open loop: the plan is made in advance
+  const ProgressRate pace(context.progress);
   for (std::uint32_t i = 0; i < total; ++i) {
     window.beforeSend();
     context.arm.move(plan[i].posture, ArmPort::Mode::kAbsolute);
@@ -56,9 +58,9 @@ void BodyAcquisitionPhase::run(PhaseContext& context) {
       progress.probe_id = id;
       context.progress.report(progress);
       if (progress.index % 10 == 0 || progress.index == total) {
-        char line[128];
-        std::snprintf(line, sizeof(line), "[body_acquisition] %u/%u probes, body found in %.1f%%", progress.index, total,
-                      100.0 * found / progress.index);
+        char line[160];
+        std::snprintf(line, sizeof(line), "[body_acquisition] %u/%u probes, body found in %.1f%%%s", progress.index,
+                      total, 100.0 * found / progress.index, pace.suffix(progress.index, total).c_str());
         context.progress.info(line);
       }
     });

@@ -2,6 +2,7 @@
 
 #include "visual_collision_learning/common/config_error.h"
 #include "visual_collision_learning/experiment/obstacle_layout.h"
+#include "visual_collision_learning/experiment/progress_rate.h"
 
 #include <cmath>
 #include <cstdio>
@@ -156,11 +157,13 @@ void CollisionLearningPhase::run(PhaseContext& context) {
   }
   place(context, a, "box_a");
   context.perception.setCollisionLearning(true);
+  const ProgressRate pace(context.progress);
   for (int e = 0; e < config_.episodes; ++e) {
     approach(context, a, "collision_learning", true);
     if ((e + 1) % 10 == 0 || e + 1 == config_.episodes) {
       context.progress.info("[collision_learning] " + std::to_string(e + 1) + "/" + std::to_string(config_.episodes) +
-                            " approaches to the box at A");
+                            " approaches to the box at A" +
+                            pace.suffix(static_cast<std::uint32_t>(e + 1), static_cast<std::uint32_t>(config_.episodes)));
     }
   }
   context.perception.setCollisionLearning(false);

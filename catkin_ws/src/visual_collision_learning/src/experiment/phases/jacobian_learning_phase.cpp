@@ -4,6 +4,7 @@
 #include "visual_collision_learning/experiment/body_acquisition_plan.h"
 #include "visual_collision_learning/experiment/jacobian_sweep.h"
 #include "visual_collision_learning/experiment/observation_window.h"
+#include "visual_collision_learning/experiment/progress_rate.h"
 
 #include <cmath>
 #include <cstdio>
@@ -110,6 +111,7 @@ void JacobianLearningPhase::run(PhaseContext& context) {
   };
   std::vector<bool> tested(nodes, false);
   std::uint32_t nodes_tested = 0;
+  const ProgressRate pace(context.progress);  // over the sweep's commands: the tests are not evenly spread over them
   for (const SweepMove& m : sweep) {
     if (!m.test) {
       move(m.q, m.mode);
@@ -119,9 +121,11 @@ void JacobianLearningPhase::run(PhaseContext& context) {
     if (!tested[grid.index(m.i, m.j)]) {
       tested[grid.index(m.i, m.j)] = true;
       if (++nodes_tested % static_cast<std::uint32_t>(grid.n2) == 0 || nodes_tested == nodes) {
-        char line[160];
-        std::snprintf(line, sizeof(line), "[jacobian_learning] %u/%u grid postures tested, %zu commands sent of %zu",
-                      nodes_tested, nodes, &m - sweep.data() + 1, sweep.size());
+        char line[200];
+        const auto sent = static_cast<std::uint32_t>(&m - sweep.data() + 1);
+        std::snprintf(line, sizeof(line), "[jacobian_learning] %u/%u grid postures tested, %u commands sent of %zu%s",
+                      nodes_tested, nodes, sent, sweep.size(),
+                      pace.suffix(sent, static_cast<std::uint32_t>(sweep.size())).c_str());
         context.progress.info(line);
       }
     }

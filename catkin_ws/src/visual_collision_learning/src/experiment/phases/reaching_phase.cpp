@@ -82,7 +82,8 @@ std::optional<Eigen::Vector2d> observeTargetPixel(PhaseContext& context, const E
 }
 
 ReachOutcome sendReachGoal(PhaseContext& context, Progress& progress, const std::string& probe_set,
-                           const Eigen::Vector2d& target_px, const ReachingPhase::Config& config) {
+                           const Eigen::Vector2d& target_px, const ReachingPhase::Config& config,
+                           const ProgressRate& pace) {
   const ReachOutcome outcome =
       context.reach->reach(target_px, static_cast<std::uint32_t>(config.max_steps), config.goal_timeout);
   ++progress.index;
@@ -90,7 +91,8 @@ ReachOutcome sendReachGoal(PhaseContext& context, Progress& progress, const std:
   progress.probe_id = 0;
   context.progress.report(progress);
   char line[400];
-  const std::string blocked = outcome.blocked > 0 ? ", " + std::to_string(outcome.blocked) + " blocked" : "";
+  const std::string blocked = (outcome.blocked > 0 ? ", " + std::to_string(outcome.blocked) + " blocked" : "") +
+                              pace.suffix(progress.index, progress.total);
   if (outcome.success) {
     std::snprintf(line, sizeof(line), "%s %u/%u: success in %u steps (shortest %u)%s", progress.phase.c_str(),
                   progress.index, progress.total, outcome.steps, outcome.shortest_steps, blocked.c_str());
@@ -111,6 +113,7 @@ void ReachingPhase::run(PhaseContext& context) {
   clearWorkspace(context);
   Progress progress{"reaching", "reaching", 0, static_cast<std::uint32_t>(1 + config_.trials), 0, false};
   context.progress.report(progress);
+  const ProgressRate pace(context.progress);
 
   const std::optional<Eigen::Vector2d> demo_px =
       observeTargetPixel(context, postureAtFraction(limits, config_.demo_target), config_.body_timeout);
@@ -119,7 +122,7 @@ void ReachingPhase::run(PhaseContext& context) {
                     std::to_string(config_.body_timeout) + " s: is the body tracker running with a model?");
   }
   context.arm.move(postureAtFraction(limits, config_.demo_start), ArmPort::Mode::kAbsolute);
-  int successes = sendReachGoal(context, progress, "reaching", *demo_px, config_).success ? 1 : 0;
+  int successes = sendReachGoal(context, progress, "reaching", *demo_px, config_, pace).success ? 1 : 0;
 
   int missing_in_a_row = 0;
   for (int k = 0; k < config_.trials;) {
@@ -138,7 +141,7 @@ void ReachingPhase::run(PhaseContext& context) {
     }
     missing_in_a_row = 0;
     context.arm.move(start, ArmPort::Mode::kAbsolute);
-    successes += sendReachGoal(context, progress, "reaching", *target_px, config_).success ? 1 : 0;
+    successes += sendReachGoal(context, progress, "reaching", *target_px, config_, pace).success ? 1 : 0;
     ++k;
   }
   context.progress.info("[reaching] " + std::to_string(successes) + "/" + std::to_string(progress.total) +

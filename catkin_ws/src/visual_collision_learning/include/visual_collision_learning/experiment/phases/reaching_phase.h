@@ -1,6 +1,7 @@
 #pragma once
 
 #include "visual_collision_learning/experiment/phase.h"
+#include "visual_collision_learning/experiment/progress_rate.h"
 
 #include <Eigen/Core>
 
@@ -80,10 +81,12 @@ std::optional<Eigen::Vector2d> observeTargetPixel(PhaseContext& context, const E
                                                   double timeout_s);
 
 /// Sends one goal from the arm's present posture through context.reach, then reports it (one more goal done, in
-/// `probe_set`, probe_id 0) and writes its console line, "<phase> 3/31: success in 14 steps (shortest 12)" or the
-/// reason. @throws PortError from the port (no planner answering).
+/// `probe_set`, probe_id 0) and writes its console line, "<phase> 3/31: success in 14 steps (shortest 12), 0.2/s,
+/// 140 s left" or the reason; `pace` started with the phase's goals. @throws PortError from the port (no planner
+/// answering).
 ReachOutcome sendReachGoal(PhaseContext& context, Progress& progress, const std::string& probe_set,
-                           const Eigen::Vector2d& target_px, const ReachingPhase::Config& config);
+                           const Eigen::Vector2d& target_px, const ReachingPhase::Config& config,
+                           const ProgressRate& pace);
 
 }  // namespace experiment
 }  // namespace visual_collision_learning
