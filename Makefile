@@ -11,6 +11,9 @@ RESULTS  ?= $(CURDIR)/results/latest
 NOISE    ?= 3
 RESULTS_NOISE ?= $(CURDIR)/results/latest_noise$(NOISE)
 JOBS     ?= 2
+# make demo records the main run to results/latest/experiment.bag (~0.8 MB a frame, ~2 GB) for replay.launch and
+# offline.launch; RECORD=false skips it.
+RECORD   ?= true
 ROS_PORT ?= 11411
 # catkin needs /usr/bin/python3 (with catkin_pkg) even when another python3 comes first on PATH.
 ROS_ENV  := export PATH=/usr/bin:$$PATH; \
@@ -28,12 +31,12 @@ build: deps
 	@$(ROS_ENV) cd $(WS) && catkin_make $(CMAKE_ARGS) -j$(JOBS) | grep -v -E '^(\[ *[0-9]+%\] (Built target|Generating)|make\[[0-9]\]: )' || \
 	  { echo "build failed"; exit 1; }
 
-# The whole experiment, headless, default scene: results/latest/{metrics.json,report.md,figures/,models/}.
+# The whole experiment, headless, default scene: results/latest/{metrics.json,report.md,figures/,models/,experiment.bag}.
 # First body acquisition and the Jacobian at camera noise sigma = $(NOISE) (results/latest_noise$(NOISE)/), then
 # every phase without noise; report.md shows the noisy run's tracking and Jacobian figures beside its own.
 DEMO_LOG := grep --line-buffered -E '\[(body_acquisition|jacobian_learning|jacobian_estimator|body_tracker|collision_learning|evaluator)\]|(reaching|avoidance) [0-9]+/|planner grid|phase [0-9]|ready|learning (on|off)|FATAL|ERROR|WARN|wrote' || true
 demo: build
-	@rm -f $(RESULTS)/metrics.json $(RESULTS)/report.md $(RESULTS_NOISE)/metrics.json $(RESULTS_NOISE)/report.md
+	@rm -f $(RESULTS)/metrics.json $(RESULTS)/report.md $(RESULTS)/experiment.bag $(RESULTS_NOISE)/metrics.json $(RESULTS_NOISE)/report.md
 	@mkdir -p $(RESULTS) $(RESULTS_NOISE)
 	@echo "== run 1 of 2: body acquisition and Jacobian at camera noise sigma = $(NOISE) -> $(RESULTS_NOISE)"
 	@$(DEVEL) export ROS_MASTER_URI=http://localhost:$(ROS_PORT); \
@@ -42,8 +45,9 @@ demo: build
 	@test -s $(RESULTS_NOISE)/metrics.json || { echo "demo: the noisy run wrote no metrics to $(RESULTS_NOISE): see the log above"; exit 1; }
 	@echo "== run 2 of 2: every phase, the scene's own camera noise -> $(RESULTS)"
 	@$(DEVEL) export ROS_MASTER_URI=http://localhost:$(ROS_PORT); \
-	  roslaunch -p $(ROS_PORT) $(PKG) experiment.launch results_dir:=$(RESULTS) compare:=$(RESULTS_NOISE) 2>&1 | $(DEMO_LOG)
+	  roslaunch -p $(ROS_PORT) $(PKG) experiment.launch results_dir:=$(RESULTS) compare:=$(RESULTS_NOISE) record:=$(RECORD) 2>&1 | $(DEMO_LOG)
 	@test -s $(RESULTS)/report.md || { echo "demo: no report written to $(RESULTS): see the log above"; exit 1; }
+	@if [ "$(RECORD)" = true ]; then test -s $(RESULTS)/experiment.bag || { echo "demo: no experiment.bag in $(RESULTS)"; exit 1; }; fi
 	@echo; cat $(RESULTS)/report.md
 
 # The simulator alone through a scripted sweep (stereo images, a blocked command): results/sim/.

@@ -5,7 +5,7 @@
 set -euo pipefail
 
 COMMON="cmake g++ make ccache pkg-config libeigen3-dev libopencv-dev libvisp-dev libbullet-dev libosmesa6-dev
-  libgtest-dev libbenchmark-dev xvfb imagemagick python3-matplotlib python3-numpy python3-yaml"
+  libgtest-dev libbenchmark-dev xvfb imagemagick python3-matplotlib python3-numpy python3-yaml python3-pil"
 
 if [ -f /opt/ros/noetic/setup.bash ]; then
   ROS="ros-noetic-ros-base ros-noetic-nodelet ros-noetic-pluginlib ros-noetic-image-transport ros-noetic-cv-bridge

@@ -32,6 +32,7 @@ add_message_files(FILES
   JacobianGrid.msg
   JacobianPrediction.msg
   Keypoint.msg
+  LearningSwitch.msg
   MotorCommand.msg
   Obstacle.msg
   StepResult.msg
@@ -100,6 +101,7 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/grid_planner_nodelet.cpp
   src/nodelets/jacobian_conversions.cpp
   src/nodelets/jacobian_estimator_nodelet.cpp
+  src/nodelets/learning_switches.cpp
   src/nodelets/param_reader.cpp
   src/nodelets/planner_conversions.cpp
   src/nodelets/reach_recorder.cpp
@@ -124,6 +126,7 @@ install(FILES test/rostest/test_nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 catkin_install_python(PROGRAMS
   scripts/make_report.py
+  scripts/offline_player.py
   scripts/reach.py
   scripts/sim_sweep.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -163,8 +166,13 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/collision_learning.test)
   add_rostest(test/rostest/reach.test)
   add_rostest(test/rostest/feature_burst.test)
+  add_rostest(test/rostest/rviz_replay.test)
+  add_rostest(test/rostest/offline_rerun.test)
+  add_rostest(test/rostest/distributed.test)
 
-  roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
+  # Unset args: replay.launch and offline.launch need bag:=, the includes their results_dir.
+  roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES IGNORE_UNSET_ARGS)
+  roslaunch_add_file_check(launch/include USE_TEST_DEPENDENCIES IGNORE_UNSET_ARGS)
 endif()
 
 # --- Benchmarks (make bench) ---------------------------------------------------------------------

@@ -1,11 +1,12 @@
 <launch>
-  <!-- The whole experiment in one nodelet manager: simulator, SIFT, body detector and tracker, Jacobian estimator,
+  <!-- The whole experiment in one nodelet manager (distributed:=true: one process each): simulator, SIFT, body
+       detector and tracker, Jacobian estimator,
        collision learner, grid planner (the reach action), driver, evaluator.
        make demo runs this headless with the default scene. -->
   <arg name="scene" default="$(find visual_collision_learning)/config/scenes/default.yaml"/>
   <arg name="config" default="$(find visual_collision_learning)/config/experiment.yaml"/>
   <arg name="results_dir" default="$(find visual_collision_learning)/../../../results/latest"/>
-  <arg name="record" default="false"/>
+  <arg name="record" default="false" doc="true: results_dir/experiment.bag, what offline.launch re-runs and replay.launch shows (~0.8 MB a frame, lz4)"/>
   <arg name="rviz" default="false"/>
   <arg name="phases" default="all" doc="comma-separated phase names, or all"/>
   <arg name="seed" default="1"/>
@@ -16,6 +17,9 @@
   <arg name="noise" default="" doc="camera noise stddev [grey levels] over the scene's simulation/pixel_noise_stddev; empty: the scene's"/>
   <arg name="sift_scale" default="" doc="SIFT on the image scaled by this (feature_extractor/image_scale); 0.5 runs the experiment ~3x faster, with fewer and coarser keypoints (see README); empty: the config's"/>
   <arg name="manager" default="vcl_manager"/>
+  <arg name="distributed" default="false" doc="true: every nodelet its own process (nodelet standalone), talking over ROS's transport, so the stack can spread over machines; false: one manager, zero-copy"/>
+  <arg name="how" value="$(eval 'standalone' if distributed else 'load')"/>
+  <arg name="into" value="$(eval '' if distributed else manager + ' --no-bond')"/>
 
   <!-- Console lines as they happen, also when the output is piped (make demo): stdout is block-buffered there. -->
   <env name="ROSCONSOLE_STDOUT_LINE_BUFFERED" value="1"/>
@@ -30,67 +34,54 @@
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="noise" value="$(arg noise)"/>
+    <arg name="distributed" value="$(arg distributed)"/>
   </include>
 
-  <node pkg="nodelet" type="nodelet" name="feature_extractor"
-        args="load visual_collision_learning/FeatureExtractor $(arg manager) --no-bond" output="screen">
-    <param if="$(eval sift_scale != '')" name="image_scale" value="$(arg sift_scale)"/>
-  </node>
-  <node pkg="nodelet" type="nodelet" name="body_detector"
-        args="load visual_collision_learning/BodyDetector $(arg manager) --no-bond" output="screen">
-    <param name="noise_store_path" value="$(arg results_dir)/models/noise_features.yml"/>
-    <param if="$(eval models != '')" name="load_noise_store" value="$(arg models)noise_features.yml"/>
-  </node>
-  <node pkg="nodelet" type="nodelet" name="body_tracker"
-        args="load visual_collision_learning/BodyTracker $(arg manager) --no-bond" output="screen">
-    <param name="model_path" value="$(arg results_dir)/models/body_model.yml"/>
-    <param name="load_model" value="$(eval body_model if body_model != '' else (models + 'body_model.yml' if models != '' else ''))"/>
-  </node>
-  <node pkg="nodelet" type="nodelet" name="jacobian_estimator"
-        args="load visual_collision_learning/JacobianEstimator $(arg manager) --no-bond" output="screen">
-    <param name="body_source" value="$(arg body)"/>
-    <param name="model_path" value="$(arg results_dir)/models/jacobian.yml"/>
-    <param if="$(eval models != '')" name="load_model" value="$(arg models)jacobian.yml"/>
-    <!-- Only scene/arm/q_min and q_max are read: the grid spans the arm's joint limits. -->
-    <rosparam command="load" file="$(arg scene)" ns="scene"/>
-  </node>
-  <node pkg="nodelet" type="nodelet" name="collision_learner"
-        args="load visual_collision_learning/CollisionLearner $(arg manager) --no-bond" output="screen">
-    <param name="body_source" value="$(arg body)"/>
-    <!-- The noise store the body detector writes, or the loaded one when body acquisition is skipped. -->
-    <param name="noise_store_path" value="$(eval (models if models != '' else results_dir + '/models/') + 'noise_features.yml')"/>
-    <param name="memory_path" value="$(arg results_dir)/models/collision_features.yml"/>
-    <param if="$(eval models != '')" name="load_memory" value="$(arg models)collision_features.yml"/>
-  </node>
+  <include file="$(find visual_collision_learning)/launch/include/learners.launch">
+    <arg name="results_dir" value="$(arg results_dir)"/>
+    <arg name="scene" value="$(arg scene)"/>
+    <arg name="models_dir" value="$(arg models_dir)"/>
+    <arg name="body" value="$(arg body)"/>
+    <arg name="body_model" value="$(arg body_model)"/>
+    <arg name="sift_scale" value="$(arg sift_scale)"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="distributed" value="$(arg distributed)"/>
+  </include>
   <node pkg="nodelet" type="nodelet" name="planner"
-        args="load visual_collision_learning/GridPlanner $(arg manager) --no-bond" output="screen">
+        args="$(arg how) visual_collision_learning/GridPlanner $(arg into)" output="screen">
     <param name="model_path" value="$(arg results_dir)/models/planner.yml"/>
     <param if="$(eval models != '')" name="load_model" value="$(arg models)planner.yml"/>
   </node>
-  <node pkg="nodelet" type="nodelet" name="evaluator"
-        args="load visual_collision_learning/Evaluator $(arg manager) --no-bond" output="screen">
-    <param name="body_source" value="$(arg body)"/>
-    <param name="results_dir" value="$(arg results_dir)"/>
-    <rosparam command="load" file="$(arg scene)" ns="scene"/>
-    <param if="$(eval noise != '')" name="scene/simulation/pixel_noise_stddev" value="$(arg noise)"/>
-  </node>
+  <include file="$(find visual_collision_learning)/launch/include/evaluation.launch">
+    <arg name="results_dir" value="$(arg results_dir)"/>
+    <arg name="scene" value="$(arg scene)"/>
+    <arg name="body" value="$(arg body)"/>
+    <arg name="noise" value="$(arg noise)"/>
+    <arg name="compare" value="$(arg compare)"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="distributed" value="$(arg distributed)"/>
+  </include>
   <node pkg="nodelet" type="nodelet" name="experiment_driver"
-        args="load visual_collision_learning/ExperimentDriver $(arg manager) --no-bond" output="screen">
+        args="$(arg how) visual_collision_learning/ExperimentDriver $(arg into)" output="screen">
     <param name="body_source" value="$(arg body)"/>
     <param name="phases" value="$(arg phases)"/>
     <param name="seed" value="$(arg seed)"/>
+    <param if="$(arg record)" name="wait_for_recorder" value="record"/>
     <rosparam command="load" file="$(arg scene)" ns="scene"/>
   </node>
 
-  <!-- Waits for metrics.json, writes report.md and figures, prints the tables, then ends the launch. -->
-  <node pkg="visual_collision_learning" type="make_report.py" name="report" output="screen" required="true">
-    <param name="results_dir" value="$(arg results_dir)"/>
-    <param name="compare_results_dirs" value="$(arg compare)"/>
-  </node>
-
+  <!-- What offline.launch needs to re-run the learners and the evaluator (the inputs: left image, depth, camera_info,
+       steps, commands, joint states, the driver's status, the reach goals and results, the learning switches,
+       ground truth), and what replay.launch shows in rviz (the learners' outputs, markers, tf). Not the SIFT
+       features (~0.5 MB a frame; offline recomputes them) nor the right image. lz4: the bag is written at the
+       run's pace without slowing it (bz2 would cost a core). -->
+  <arg name="record_topics" value="stereo/left/image_raw stereo/left/camera_info stereo/depth/image_raw joint_states
+       arm/command arm/step experiment/status reach/goal reach/result collision_learner/learning
+       ground_truth/labels ground_truth/state
+       body body/tracked jacobian_grid collision_state planner/path jacobian_estimator/predictions
+       markers jacobian_estimator/markers planner/markers collision_learner/markers planner/debug_image /tf /tf_static"/>
   <!-- rosbag needs the folder before the evaluator makes it: the prefix makes it first. -->
   <node if="$(arg record)" pkg="rosbag" type="record" name="record"
         launch-prefix="bash -c 'mkdir -p $(arg results_dir) &amp;&amp; exec &quot;$0&quot; &quot;$@&quot;'"
-        args="-O $(arg results_dir)/experiment.bag arm/command arm/step joint_states features body body/tracked collision_state experiment/status
-              stereo/left/image_raw stereo/left/camera_info"/>
+        args="--lz4 -O $(arg results_dir)/experiment.bag $(arg record_topics)"/>
 </launch>

@@ -7,11 +7,13 @@
   <arg name="stop_at_contact" default="false"/>
   <arg name="noise" default="" doc="camera noise stddev [grey levels] over the scene's; empty: the scene's"/>
 
-  <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager"
+  <arg name="distributed" default="false" doc="true: the simulator its own process (nodelet standalone), no manager"/>
+
+  <node if="$(eval start_manager and not distributed)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager"
         output="screen" required="true"/>
   <!-- no bond: Debian's nodelet manager can abort on bond teardown at shutdown (nodelet_core#99) -->
   <node pkg="nodelet" type="nodelet" name="simulator"
-        args="load visual_collision_learning/Simulator $(arg manager) --no-bond" output="screen">
+        args="$(eval ('standalone' if distributed else 'load') + ' visual_collision_learning/Simulator' + ('' if distributed else ' ' + manager + ' --no-bond'))" output="screen">
     <rosparam command="load" file="$(arg scene)"/>
     <param name="simulation/stop_at_contact" value="$(arg stop_at_contact)"/>
     <param if="$(eval noise != '')" name="simulation/pixel_noise_stddev" value="$(arg noise)"/>

@@ -132,4 +132,35 @@ visualization_msgs::MarkerArrayPtr MemoryMarkers::message(const std_msgs::Header
   return array;
 }
 
+CollisionPictures::CollisionPictures(ros::NodeHandle& nh, ros::NodeHandle& private_nh) {
+  debug_pub_ = private_nh.advertise<sensor_msgs::Image>("debug_image", 2);
+  markers_pub_ = private_nh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+  auto keep = [this](ImageBuffer& buffer) {
+    return [this, &buffer](const sensor_msgs::ImageConstPtr& m) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      buffer.put(m);
+    };
+  };
+  // The image only to draw the debug image, depth and intrinsics only to place the memory's markers.
+  image_sub_ = nh.subscribe<sensor_msgs::Image>("stereo/left/image_raw", 4, keep(images_));
+  depth_sub_ = nh.subscribe<sensor_msgs::Image>("stereo/depth/image_raw", 4, keep(depths_));
+  info_sub_ = nh.subscribe<sensor_msgs::CameraInfo>("stereo/left/camera_info", 1, [this](const sensor_msgs::CameraInfoConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    info_ = m;
+  });
+}
+
+void CollisionPictures::show(const vision::FeatureSet& after, const collision::StepReport& report,
+                             const std_msgs::Header& header) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const sensor_msgs::ImageConstPtr depth = depths_.get(header.stamp), image = images_.get(header.stamp);
+  if (!report.memorised.empty() && depth && info_) {
+    markers_.add(after, report.memorised, *depth, *info_);
+    markers_pub_.publish(visualization_msgs::MarkerArrayConstPtr(markers_.message(header)));
+  }
+  if (debug_pub_.getNumSubscribers() > 0 && image) {
+    debug_pub_.publish(collisionDebugImage(image, header, after, report));
+  }
+}
+
 }  // namespace visual_collision_learning

@@ -10,9 +10,11 @@
 
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
+#include <ros/ros.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <map>
+#include <mutex>
 #include <optional>
 
 namespace visual_collision_learning {
@@ -57,6 +59,24 @@ class MemoryMarkers {
  private:
   std::vector<geometry_msgs::Point> points_;
   std::string frame_;
+};
+
+/// The learner's pictures: collision_learner/debug_image (Figure 4, while someone looks) and the memory as 3-D
+/// markers (collision_learner/markers, latched). Keeps the last few left and depth images and the camera_info
+/// for that; it reads them on its own callbacks, hence its own lock.
+class CollisionPictures {
+ public:
+  CollisionPictures(ros::NodeHandle& nh, ros::NodeHandle& private_nh);
+  /// Draws one processed command: `after` is its frame, stamped as `header`.
+  void show(const vision::FeatureSet& after, const collision::StepReport& report, const std_msgs::Header& header);
+
+ private:
+  std::mutex mutex_;
+  ImageBuffer images_{8}, depths_{8};
+  sensor_msgs::CameraInfoConstPtr info_;
+  MemoryMarkers markers_;
+  ros::Publisher debug_pub_, markers_pub_;
+  ros::Subscriber image_sub_, depth_sub_, info_sub_;
 };
 
 }  // namespace visual_collision_learning

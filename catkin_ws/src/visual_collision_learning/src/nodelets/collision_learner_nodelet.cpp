@@ -7,6 +7,7 @@
 #include "collision_params.h"
 #include "feature_conversions.h"
 #include "jacobian_conversions.h"
+#include "learning_switches.h"
 
 #include "visual_collision_learning/BodyObservation.h"
 #include "visual_collision_learning/FeatureFrame.h"
@@ -38,12 +39,13 @@ class CollisionLearnerNodelet : public nodelet::Nodelet {
   void onInit() override;
   void process();
   bool onSetLearning(std_srvs::SetBool::Request& request, std_srvs::SetBool::Response& response);
+  std::string setLearning(bool on);
   void saveMemory();
 
   // Subscriptions, service and publications
-  ros::Subscriber features_sub_, step_sub_, body_sub_, cluster_sub_, grid_sub_, image_sub_, depth_sub_, info_sub_;
+  ros::Subscriber features_sub_, step_sub_, body_sub_, cluster_sub_, grid_sub_;
   ros::ServiceServer set_learning_srv_;
-  ros::Publisher state_pub_, debug_pub_, markers_pub_;
+  ros::Publisher state_pub_;
 
   // Processing state
   std::mutex mutex_;
@@ -52,9 +54,9 @@ class CollisionLearnerNodelet : public nodelet::Nodelet {
   std::unique_ptr<collision::StepAssembler<Frame>> assembler_;
   std::string noise_store_path_, memory_path_;
   bool memory_dirty_ = false;
-  ImageBuffer images_{8}, depths_{8};
-  sensor_msgs::CameraInfoConstPtr info_;
-  MemoryMarkers markers_;
+  std::unique_ptr<LearningSwitches> switches_;
+  std::uint32_t last_processed_ = 0;  // the command last stepped: where a learning switch falls
+  std::unique_ptr<CollisionPictures> pictures_;
 };
 
 void CollisionLearnerNodelet::onInit() {
@@ -62,6 +64,7 @@ void CollisionLearnerNodelet::onInit() {
   ros::NodeHandle& pnh = getPrivateNodeHandle();
   std::string load_path, body_topic;
   double max_probe_step = 0.2, stamp_tolerance = 0.0;
+  bool replay_switches = false;
   try {
     ParamReader p = ParamReader::fromNodeHandle(pnh);
     config_ = readCollisionLearnerConfig(p);
@@ -70,6 +73,7 @@ void CollisionLearnerNodelet::onInit() {
     p.get("noise_store_path", noise_store_path_);
     p.get("memory_path", memory_path_);
     p.get("load_memory", load_path);
+    p.get("replay_learning_switches", replay_switches);
     body_topic = readBodyTopic(p);
     p.rejectUnknown();
     learner_ = std::make_unique<collision::CollisionLearner>(config_, std::make_shared<jacobian::JacobianGrid>(),
@@ -87,9 +91,9 @@ void CollisionLearnerNodelet::onInit() {
   assembler_ = std::make_unique<collision::StepAssembler<Frame>>(static_cast<std::int64_t>(stamp_tolerance * 1e9), 1e-6,
                                                                   max_probe_step);
   state_pub_ = nh.advertise<CollisionState>("collision_state", 50);
-  debug_pub_ = pnh.advertise<sensor_msgs::Image>("debug_image", 2);
-  markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+  pictures_ = std::make_unique<CollisionPictures>(nh, pnh);
   set_learning_srv_ = pnh.advertiseService("set_learning", &CollisionLearnerNodelet::onSetLearning, this);
+  switches_ = std::make_unique<LearningSwitches>(pnh, replay_switches);
   features_sub_ = nh.subscribe<FeatureFrame>("features", 20, [this](const FeatureFrameConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     auto frame = std::make_shared<Frame>(Frame{m, fromMessage(*m)});
@@ -119,26 +123,19 @@ void CollisionLearnerNodelet::onInit() {
     std::lock_guard<std::mutex> lock(mutex_);
     learner_->setJacobianGrid(std::make_shared<jacobian::JacobianGrid>(fromMessage(*m)));
   });
-  // The image only to draw the debug image, depth and intrinsics only to place the memory's markers.
-  auto keep = [this](ImageBuffer& buffer) {
-    return [this, &buffer](const sensor_msgs::ImageConstPtr& m) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      buffer.put(m);
-    };
-  };
-  image_sub_ = nh.subscribe<sensor_msgs::Image>("stereo/left/image_raw", 4, keep(images_));
-  depth_sub_ = nh.subscribe<sensor_msgs::Image>("stereo/depth/image_raw", 4, keep(depths_));
-  info_sub_ = nh.subscribe<sensor_msgs::CameraInfo>("stereo/left/camera_info", 1, [this](const sensor_msgs::CameraInfoConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    info_ = m;
-  });
   NODELET_INFO("collision learner ready: %zu recogniser(s), memory of %zu feature(s), learning %s",
                config_.recognizers.size(), learner_->memory().size(), config_.learning ? "on" : "off");
 }
 
 bool CollisionLearnerNodelet::onSetLearning(std_srvs::SetBool::Request& request, std_srvs::SetBool::Response& response) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (request.data && !noise_store_path_.empty()) {
+  response.message = setLearning(request.data);
+  response.success = true;
+  return true;
+}
+
+std::string CollisionLearnerNodelet::setLearning(bool on) {
+  if (on && !noise_store_path_.empty()) {
     // The noise store is body acquisition's output: read it when learning starts, not at load.
     try {
       learner_->setNoiseStore(std::make_shared<vision::NoiseFeatureStore>(vision::NoiseFeatureStore::load(noise_store_path_)));
@@ -146,18 +143,21 @@ bool CollisionLearnerNodelet::onSetLearning(std_srvs::SetBool::Request& request,
       NODELET_WARN("%s: learning without the noise filter", e.what());
     }
   }
-  learner_->setLearning(request.data);
-  if (!request.data) saveMemory();
-  response.success = true;
-  response.message = std::string("learning ") + (request.data ? "on" : "off") + ", " +
-                     std::to_string(learner_->memory().size()) + " feature(s) memorised";
-  NODELET_INFO("%s", response.message.c_str());
-  return true;
+  learner_->setLearning(on);
+  if (!on) saveMemory();
+  switches_->announce(on, last_processed_);
+  const std::string said = std::string("learning ") + (on ? "on" : "off") + " after command " +
+                           std::to_string(last_processed_) + ", " + std::to_string(learner_->memory().size()) +
+                           " feature(s) memorised";
+  NODELET_INFO("%s", said.c_str());
+  return said;
 }
 
 void CollisionLearnerNodelet::process() {
   for (const auto& d : assembler_->takeDropped()) NODELET_DEBUG("step %u not paired: %s", d.step.id, d.reason.c_str());
   for (const auto& item : assembler_->takeReady()) {
+    switches_->applyBefore(item.pair.step.id, [this](bool on) { setLearning(on); });
+    last_processed_ = item.pair.step.id;
     collision::StepReport report;
     try {
       if (!item.probe) learner_->resetBodyPosition();  // repositioned: where the body is now is unknown
@@ -171,14 +171,7 @@ void CollisionLearnerNodelet::process() {
     const std_msgs::Header& header = item.pair.after->msg->header;
     state_pub_.publish(CollisionStateConstPtr(toCollisionState(report, header, item.pair.step.id)));
     memory_dirty_ = memory_dirty_ || !report.memorised.empty();
-    const sensor_msgs::ImageConstPtr depth = depths_.get(header.stamp), image = images_.get(header.stamp);
-    if (!report.memorised.empty() && depth && info_) {
-      markers_.add(item.pair.after->features, report.memorised, *depth, *info_);
-      markers_pub_.publish(visualization_msgs::MarkerArrayConstPtr(markers_.message(header)));
-    }
-    if (debug_pub_.getNumSubscribers() > 0 && image) {
-      debug_pub_.publish(collisionDebugImage(image, header, item.pair.after->features, report));
-    }
+    pictures_->show(item.pair.after->features, report, header);
   }
 }
 

@@ -87,6 +87,7 @@ class ExperimentDriverNodelet : public nodelet::Nodelet {
   std::vector<experiment::PlannedPhase> phases_;
   std::uint32_t seed_ = 1;
   std::uint32_t commands_in_flight_ = 1;
+  std::string recorder_;  // a node (rosbag record) that must subscribe before the first command; empty: none
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
@@ -115,6 +116,7 @@ void ExperimentDriverNodelet::onInit() {
     if (in_flight < 1 || in_flight > 8) throw ParamError(p.fullName("commands_in_flight") + ": must be in [1, 8] (the topics queue 10)");
     commands_in_flight_ = static_cast<std::uint32_t>(in_flight);
     tracked_topic = readBodyTopic(p);  // the body the learners follow: the Jacobian sweep waits for it
+    p.get("wait_for_recorder", recorder_);
     // The arm's joint limits: the scene's, for the simulator. The learners never get the scene.
     ParamReader scene_params = p.child("scene");
     scene = readScene(scene_params);
@@ -148,6 +150,14 @@ void ExperimentDriverNodelet::warmUp() {
   while (!stop_ && ros::ok() && (!arm_->connected() || !perception_->connected())) {
     if (ros::WallTime::now() > deadline) throw experiment::PortError("nobody subscribes to arm/command or publishes body");
     ros::WallDuration(0.05).sleep();
+  }
+  // A bag re-run offline needs the first commands and frames: wait for the recorder to subscribe to them.
+  if (!recorder_.empty()) {
+    while (!stop_ && ros::ok() && !nodeSubscribes(recorder_, {"arm/command", "arm/step", "stereo/left/image_raw"})) {
+      if (ros::WallTime::now() > deadline) throw experiment::PortError(recorder_ + " (wait_for_recorder) records nothing");
+      ros::WallDuration(0.1).sleep();
+    }
+    ros::WallDuration(1.0).sleep();  // registered at the master; its connections follow
   }
   // Subscriptions connect asynchronously: the first probe must not be lost to a chain still connecting.
   for (int k = 0; k < 30 && !stop_ && ros::ok(); ++k) {

@@ -5,6 +5,7 @@
 #include "jacobian_conversions.h"
 #include "visual_collision_learning/MotorCommand.h"
 
+#include <ros/master.h>
 #include <std_srvs/SetBool.h>
 
 #include <geometry_msgs/Quaternion.h>
@@ -158,6 +159,24 @@ void RosScenePort::setObstacles(const std::vector<experiment::ObstaclePlacement>
   }
   if (!client_.call(srv)) throw experiment::PortError("sim/set_obstacles did not answer");
   if (!srv.response.success) throw experiment::PortError("sim/set_obstacles refused: " + srv.response.message);
+}
+
+bool nodeSubscribes(const std::string& node, const std::vector<std::string>& topics) {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  if (!ros::master::execute("getSystemState", args, result, payload, false) || payload.size() < 2) return false;
+  const std::string who = ros::names::resolve(node);
+  XmlRpc::XmlRpcValue& subscribers = payload[1];  // [[topic, [node, ...]], ...]
+  for (const std::string& topic : topics) {
+    const std::string name = ros::names::resolve(topic);
+    bool found = false;
+    for (int i = 0; i < subscribers.size() && !found; ++i) {
+      if (static_cast<std::string>(subscribers[i][0]) != name) continue;
+      for (int k = 0; k < subscribers[i][1].size() && !found; ++k) found = static_cast<std::string>(subscribers[i][1][k]) == who;
+    }
+    if (!found) return false;
+  }
+  return true;
 }
 
 RosProgressPort::RosProgressPort(ros::NodeHandle& nh, std::string logger, std::vector<std::string> phases,

@@ -51,7 +51,8 @@ class RosArmPort : public experiment::ArmPort {
   std::uint32_t commandsSent() const { return commands_; }
   /// Every arm/step seen, the planner's commands too (a phase through the reach action sends none itself).
   std::uint32_t commandsAnswered() const { return answered_; }
-  bool connected() const { return command_pub_.getNumSubscribers() > 0; }
+  /// Somebody takes the commands and the steps come back (over TCP, both connections are made asynchronously).
+  bool connected() const { return command_pub_.getNumSubscribers() > 0 && step_sub_.getNumPublishers() > 0; }
   void wakeAll() { steps_.wakeAll(); }
 
  private:
@@ -110,6 +111,9 @@ class RosScenePort : public experiment::ScenePort {
 };
 
 /// experiment/status (latched) and the console, under the driver's logger name.
+/// Whether `node` subscribes to each of `topics` as the master knows it (names resolved in this node's namespace).
+bool nodeSubscribes(const std::string& node, const std::vector<std::string>& topics);
+
 class RosProgressPort : public experiment::ProgressPort {
  public:
   RosProgressPort(ros::NodeHandle& nh, std::string logger, std::vector<std::string> phases, std::uint32_t seed,
