@@ -1355,8 +1355,39 @@ def value_function_lines(m, results_dir, figures):
                         'orange.', figures) + ['']
 
 
+MATCHING_FIGURE = 'sift_matching.png'
+MATCHING_LINES = 150  # match lines drawn at most: more hide the images
+
+
+def matching_figure(before, after, kp_before, kp_after, pairs, members, path):
+    """figures/sift_matching.png, the paper's Fig. 2: the frames before and after one probe side by side, a line
+    for each accepted SIFT match (yellow where the after keypoint joined the body cluster, cyan elsewhere)."""
+    h, w = before.shape[:2]
+    both = np.concatenate([before, after], axis=1)
+    fig, ax = plt.subplots(figsize=(12, 12 * h / (2 * w) + 0.6))
+    ax.imshow(both)
+    members = set(members)
+    body = [p for p in pairs if p[1] in members][:MATCHING_LINES]
+    rest = [p for p in pairs if p[1] not in members]
+    rest = rest[::max(1, len(rest) // MATCHING_LINES)]  # the static background: a sample says enough
+    for (i, j), colour, width in [(p, 'cyan', 0.5) for p in rest] + [(p, 'yellow', 1.2) for p in body]:
+        (x0, y0), (x1, y1) = kp_before[i], kp_after[j]
+        ax.plot([x0, x1 + w], [y0, y1], '-', lw=width, color=colour, alpha=0.85)
+    ax.set_xlim(0, 2 * w)
+    ax.set_ylim(h, 0)
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.set_title('SIFT matches before (left) and after (right) one probe: %d accepted, %d of them on the body '
+                 'cluster (yellow, all drawn); %d of the others drawn (cyan)' % (len(pairs), len(body), len(rest)),
+                 fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 # The Figures list at the end of the report: each file, what in the paper it stands for.
 PAPER_COUNTERPART = [
+    (MATCHING_FIGURE, 'Fig. 2, SIFT matching between the frames before and after a command'),
     ('body_detection_*.png', 'Fig. 1, 2 and 7, in part: one after-frame with its SIFT keypoints (blue matched, red '
                              'unmatched) and the body cluster; not Fig. 2\'s before/after pair with its matches'),
     (TRACKING_FIGURE, 'none (diagnostic; Sec. 5 notes the paper\'s body point wanders over the arm)'),
@@ -1476,6 +1507,11 @@ def write_report(results_dir, m, compares, notes, body_figures, collision_figure
             lines += provenance_lines(json.load(f)) + ['']
     if bar_figure(m, os.path.join(figures, 'paper_vs_ours.png')):
         lines += ['![paper vs ours](figures/paper_vs_ours.png)', '']
+    if os.path.exists(os.path.join(figures, MATCHING_FIGURE)):
+        lines += ['![SIFT matching before and after a probe](figures/%s)' % MATCHING_FIGURE, '',
+                  '*SIFT matching (paper Fig. 2): the frames before and after one body-acquisition probe, the '
+                  'accepted matches of the primary matcher; yellow where the after keypoint joined the body cluster.*',
+                  '']
     for name in body_figures:
         lines += ['![body detection: matched blue, unmatched red, body cluster outlined](figures/%s)' % name]
     if body_figures:
@@ -1524,7 +1560,7 @@ def as_node(args):
     import rospy
     from sensor_msgs.msg import Image
     from std_msgs.msg import String
-    from visual_collision_learning.msg import BodyObservation, CollisionState
+    from visual_collision_learning.msg import BodyObservation, CollisionState, FeatureFrame, FeatureMatches
 
     rospy.init_node('report')
     results_dir = rospy.get_param('~results_dir')
@@ -1573,7 +1609,59 @@ def as_node(args):
 
     rospy.Subscriber('collision_state', CollisionState, on_state, queue_size=50)
     rospy.Subscriber('collision_learner/debug_image', Image, on_collision_debug, queue_size=2, buff_size=2 ** 24)
-    rospy.Subscriber('body', BodyObservation, on_body, queue_size=20)
+    # Fig. 2: the first found probe's before and after frames with its matches; then these subscriptions end.
+    recent = {'image': {}, 'keypoints': {}, 'matches': {}, 'body': {}}
+    matching_subs = []
+    matching_lock = threading.Lock()  # the body and its matches arrive on two callback threads
+
+    def keep(kind, stamp, value):
+        recent[kind][stamp] = value
+        while len(recent[kind]) > 12:
+            del recent[kind][min(recent[kind])]
+
+    def try_matching(stamp):
+        with matching_lock:
+            draw_matching(stamp)
+
+    def draw_matching(stamp):
+        body = recent['body'].get(stamp)
+        m = recent['matches'].get((stamp, body.matcher)) if body is not None else None
+        if m is None or not matching_subs:
+            return
+        after, before = m.header.stamp.to_nsec(), m.before_stamp.to_nsec()
+        if not all(t in recent[k] for t in (before, after) for k in ('image', 'keypoints')) or len(m.after_indices) < 20:
+            return
+        try:
+            matching_figure(recent['image'][before], recent['image'][after], recent['keypoints'][before],
+                            recent['keypoints'][after], list(zip(m.before_indices, m.after_indices)), body.members,
+                            os.path.join(figures, MATCHING_FIGURE))
+        except (IndexError, ValueError) as e:
+            rospy.logwarn('report: no %s: %s', MATCHING_FIGURE, e)
+        for sub in matching_subs:
+            sub.unregister()
+        del matching_subs[:]
+
+    def on_image(msg):
+        if msg.encoding == 'rgb8':
+            keep('image', msg.header.stamp.to_nsec(), np.frombuffer(msg.data, np.uint8).reshape(msg.height, msg.width, 3))
+
+    def on_features(msg):
+        keep('keypoints', msg.header.stamp.to_nsec(), [(k.x, k.y) for k in msg.keypoints])
+
+    def on_matches(msg):  # one per matcher; the body names the primary one
+        keep('matches', (msg.header.stamp.to_nsec(), msg.matcher), msg)
+        try_matching(msg.header.stamp.to_nsec())
+
+    def on_found_body(msg):
+        on_body(msg)
+        if msg.found and msg.members:
+            keep('body', msg.header.stamp.to_nsec(), msg)
+            try_matching(msg.header.stamp.to_nsec())
+
+    matching_subs += [rospy.Subscriber('stereo/left/image_raw', Image, on_image, queue_size=4, buff_size=2 ** 24),
+                      rospy.Subscriber('features', FeatureFrame, on_features, queue_size=4, buff_size=2 ** 24),
+                      rospy.Subscriber('body_detector/matches', FeatureMatches, on_matches, queue_size=10)]
+    rospy.Subscriber('body', BodyObservation, on_found_body, queue_size=20)
     rospy.Subscriber('body_detector/debug_image', Image, on_debug, queue_size=2, buff_size=2 ** 24)
     rospy.Subscriber('evaluation/written', String, lambda m: written.set(), queue_size=1)
     # Short waits, so that Ctrl-C (rospy's shutdown) ends the node at once instead of roslaunch escalating.
