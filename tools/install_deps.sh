@@ -9,12 +9,12 @@ COMMON="cmake g++ make ccache pkg-config libeigen3-dev libopencv-dev libvisp-dev
 
 if [ -f /opt/ros/noetic/setup.bash ]; then
   ROS="ros-noetic-ros-base ros-noetic-nodelet ros-noetic-pluginlib ros-noetic-image-transport ros-noetic-cv-bridge
-    ros-noetic-tf2-ros ros-noetic-actionlib ros-noetic-rosbag ros-noetic-rostest ros-noetic-rviz
+    ros-noetic-tf2-ros ros-noetic-dynamic-reconfigure ros-noetic-actionlib ros-noetic-rosbag ros-noetic-rostest ros-noetic-rviz
     ros-noetic-sensor-msgs ros-noetic-visualization-msgs ros-noetic-stereo-msgs ros-noetic-stereo-image-proc
     python3-catkin-lint"
 else
   ROS="catkin python3-catkin-pkg catkin-lint ros-core-dev libroscpp-dev libnodeletlib-dev libnodelet-dev
-    libnodeletlib-tools pluginlib-dev libimage-transport-dev libcv-bridge-dev libtf2-ros-dev libactionlib-dev
+    libnodeletlib-tools pluginlib-dev libimage-transport-dev libcv-bridge-dev libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure libtf2-ros-dev libactionlib-dev
     libactionlib-msgs-dev librosbag-dev python3-rosbag librostest-dev python3-rostest python3-roslaunch
     python3-rosmaster python3-rosnode python3-rostopic python3-rosunit python3-rosparam rospack-tools rosout rviz
     ros-message-generation ros-message-runtime libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev

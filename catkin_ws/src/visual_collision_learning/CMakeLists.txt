@@ -7,8 +7,8 @@ endif()
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  actionlib actionlib_msgs cv_bridge geometry_msgs image_transport message_generation nodelet pluginlib roscpp sensor_msgs std_msgs std_srvs tf2
-  tf2_msgs tf2_ros visualization_msgs)
+  actionlib actionlib_msgs cv_bridge dynamic_reconfigure geometry_msgs image_transport message_generation nodelet pluginlib roscpp
+  sensor_msgs std_msgs std_srvs tf2 tf2_msgs tf2_ros visualization_msgs)
 
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d)
@@ -40,13 +40,15 @@ add_message_files(FILES
 add_service_files(FILES SetObstacles.srv)
 add_action_files(FILES Reach.action)
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs std_msgs)
+# What a researcher tunes live (rqt_reconfigure), validated by the nodelets' own YAML readers (src/nodelets/live_params.h).
+generate_dynamic_reconfigure_options(cfg/BodyDetectorLive.cfg cfg/GridPlannerLive.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_common ${PROJECT_NAME}_sim ${PROJECT_NAME}_vision ${PROJECT_NAME}_jacobian
   CATKIN_DEPENDS
-    actionlib actionlib_msgs cv_bridge geometry_msgs image_transport message_runtime nodelet pluginlib roscpp sensor_msgs std_msgs std_srvs tf2
-    tf2_msgs tf2_ros visualization_msgs
+    actionlib actionlib_msgs cv_bridge dynamic_reconfigure geometry_msgs image_transport message_runtime nodelet pluginlib roscpp
+    sensor_msgs std_msgs std_srvs tf2 tf2_msgs tf2_ros visualization_msgs
   DEPENDS OpenCV
 )
 
@@ -111,7 +113,7 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/sim_conversions.cpp
   src/nodelets/simulator_nodelet.cpp
 )
-add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 target_link_libraries(${PROJECT_NAME}_nodelets ${VCL_CORE_LIBRARIES} ${catkin_LIBRARIES})
 
 set(VCL_INSTALL_TARGETS ${VCL_CORE_LIBRARIES} ${PROJECT_NAME}_nodelets)
@@ -169,6 +171,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/rviz_replay.test)
   add_rostest(test/rostest/offline_rerun.test)
   add_rostest(test/rostest/distributed.test)
+  add_rostest(test/rostest/live_params.test)
 
   # Unset args: replay.launch and offline.launch need bag:=, the includes their results_dir.
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES IGNORE_UNSET_ARGS)

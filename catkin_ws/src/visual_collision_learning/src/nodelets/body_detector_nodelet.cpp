@@ -2,8 +2,10 @@
 // command, clusters [v; p] by mean shift, publishes the cluster that moved most; keeps the noise features
 // (vision::NoiseFeatureCollector). Reads features and arm/step only: it works on a real arm's camera too.
 #include "feature_conversions.h"
+#include "live_params.h"
 #include "param_reader.h"
 
+#include "visual_collision_learning/BodyDetectorLiveConfig.h"
 #include "visual_collision_learning/ExperimentStatus.h"
 #include "visual_collision_learning/vision/body_probe_detector.h"
 #include "visual_collision_learning/vision/command_frame_pairer.h"
@@ -43,10 +45,7 @@ class BodyDetectorNodelet : public nodelet::Nodelet {
   void publishDebugImage(const vision::CommandFramePairer<Frame>::Pair& pair, const vision::BodyResult& body);
   void saveNoiseStore();
 
-  // Subscriptions
   ros::Subscriber features_sub_, step_sub_, image_sub_, status_sub_;
-
-  // Publications
   ros::Publisher body_pub_, compare_pub_, matches_pub_, debug_pub_;
 
   // Processing state
@@ -58,6 +57,7 @@ class BodyDetectorNodelet : public nodelet::Nodelet {
   // The compared matchers are scored on body acquisition's probes: elsewhere they would only take SIFT's cores.
   std::vector<std::string> compare_phases_;
   bool comparing_ = true;
+  std::unique_ptr<LiveParams<BodyDetectorLiveConfig>> live_;  // matcher and mean shift, tuned live
 };
 
 void BodyDetectorNodelet::onInit() {
@@ -78,6 +78,7 @@ void BodyDetectorNodelet::onInit() {
     if (!(joint_tolerance >= 0 && joint_tolerance < 0.1)) throw ParamError(p.fullName("joint_tolerance") + ": must be in [0, 0.1) rad");
     noise = readNoiseCollectorConfig(p);
     p.get("load_noise_store", load_path);
+    p.ignore("live");  // LiveParams' own copies
     p.rejectUnknown();
     detector_ = std::make_unique<vision::BodyProbeDetector>(config);
     noise_ = std::make_unique<vision::NoiseFeatureCollector>(noise);
@@ -96,6 +97,12 @@ void BodyDetectorNodelet::onInit() {
   }
   pairer_ = std::make_unique<vision::CommandFramePairer<Frame>>(static_cast<std::int64_t>(stamp_tolerance * 1e9),
                                                                  joint_tolerance);
+  live_ = std::make_unique<LiveParams<BodyDetectorLiveConfig>>(pnh, [this, &pnh] {
+    ParamReader p = ParamReader::fromNodeHandle(pnh);
+    auto detector = std::make_unique<vision::BodyProbeDetector>(readBodyProbeDetectorConfig(p));
+    std::lock_guard<std::mutex> lock(mutex_);
+    detector_ = std::move(detector);
+  });
 
   body_pub_ = nh.advertise<BodyObservation>("body", 20);
   compare_pub_ = pnh.advertise<BodyObservation>("compare", 20);
@@ -152,12 +159,8 @@ void BodyDetectorNodelet::process() {
       toMessage(detection, *msg);
       (k == 0 ? body_pub_ : compare_pub_).publish(BodyObservationConstPtr(msg));
       if (matches_pub_.getNumSubscribers() > 0) {
-        FeatureMatchesPtr m = boost::make_shared<FeatureMatches>();
-        m->header = pair.after->msg->header;
-        m->id = pair.step.id;
-        m->before_stamp.fromNSec(static_cast<std::uint64_t>(pair.before_stamp_ns));
-        toMessage(detection, *m);
-        matches_pub_.publish(FeatureMatchesConstPtr(m));
+        matches_pub_.publish(FeatureMatchesConstPtr(
+            toMatchesMessage(detection, pair.after->msg->header, pair.step.id, pair.before_stamp_ns)));
       }
       if (k != 0) continue;
       // The paper's noise features: keypoints that failed to match while the arm moved freely (Fig. 2).

@@ -94,6 +94,16 @@ void toMessage(const vision::ProbeDetection& detection, FeatureMatches& msg) {
   }
 }
 
+FeatureMatchesPtr toMatchesMessage(const vision::ProbeDetection& detection, const std_msgs::Header& after,
+                                   std::uint32_t id, std::int64_t before_stamp_ns) {
+  FeatureMatchesPtr msg = boost::make_shared<FeatureMatches>();
+  msg->header = after;
+  msg->id = id;
+  msg->before_stamp.fromNSec(static_cast<std::uint64_t>(before_stamp_ns));
+  toMessage(detection, *msg);
+  return msg;
+}
+
 std::vector<vision::Match> fromMessage(const FeatureMatches& msg) {
   if (msg.before_indices.size() != msg.after_indices.size()) {
     throw std::invalid_argument("FeatureMatches: " + std::to_string(msg.before_indices.size()) +

@@ -35,6 +35,10 @@ vision::StepInfo toStepInfo(const StepResult& msg);
 /// Fills matcher, before_indices and after_indices of a FeatureMatches (not header, id, before_stamp) from one
 /// detector's accepted matches.
 void toMessage(const vision::ProbeDetection& detection, FeatureMatches& msg);
+/// The whole body_detector/matches message of one command: stamped as its after frame, with its id and the before
+/// frame's stamp [ns].
+FeatureMatchesPtr toMatchesMessage(const vision::ProbeDetection& detection, const std_msgs::Header& after,
+                                   std::uint32_t id, std::int64_t before_stamp_ns);
 /// The matches of a FeatureMatches, with distance 0 (the message carries none).
 /// Throws std::invalid_argument when before_indices and after_indices differ in length.
 std::vector<vision::Match> fromMessage(const FeatureMatches& msg);

@@ -1,8 +1,8 @@
-// The paper's reaching with obstacle avoidance (Sec. 3.4, Figures 9-10) as the actionlib server `reach`:
-// planning::reach over the image grid, the learnt Jacobian grid and the tracked body, with the blocked transitions
-// it learns kept for the run and saved with the models. Reads jacobian_grid, body/tracked, arm/step,
-// collision_state and the left camera only: it works on a real arm's topics too.
+// The paper's reaching with obstacle avoidance (Sec. 3.4, Figures 9-10) as the actionlib server `reach`: planning::reach
+// over the image grid, the learnt Jacobian grid and the tracked body, the blocked transitions it learns saved with the
+// models. Reads jacobian_grid, body/tracked, arm/step, collision_state and the left camera: a real arm's topics too.
 #include "jacobian_conversions.h"
+#include "latest_message.h"
 #include "planner_conversions.h"
 
 #include "visual_collision_learning/ExperimentStatus.h"
@@ -36,17 +36,18 @@ class GridPlannerNodelet : public nodelet::Nodelet {
   void publish(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& target, bool done, bool success);
 
   PlannerParams params_;
+  std::mutex params_mutex_;  // the live parameters change params_' reach and value_iteration between goals
+  std::unique_ptr<LiveParams<GridPlannerLiveConfig>> live_;
   std::atomic<bool> stop_{false};
   std::unique_ptr<RosReachArm> arm_;
   std::unique_ptr<actionlib::SimpleActionServer<ReachAction>> server_;
-  ros::Subscriber grid_sub_, seen_sub_, image_sub_, info_sub_, status_sub_;
+  ros::Subscriber grid_sub_, seen_sub_, status_sub_;
   ros::Publisher path_pub_, markers_pub_, debug_pub_;
-
   std::mutex mutex_;  // guards what the subscriptions write
   std::shared_ptr<const jacobian::JacobianGrid> jacobians_;
   std::vector<Eigen::Vector2d> seen_;  // body positions seen, for the grid's default extent
-  sensor_msgs::ImageConstPtr image_;
-  sensor_msgs::CameraInfoConstPtr info_;
+  std::unique_ptr<LatestMessage<sensor_msgs::Image>> image_;
+  std::unique_ptr<LatestMessage<sensor_msgs::CameraInfo>> info_;
   std::mutex plan_mutex_;  // guards making planner_ (the execute thread or the status callback); never reset after
   std::mutex use_mutex_;   // held while a goal uses planner_ and while it is saved
   std::unique_ptr<planning::GridPlanner> planner_;
@@ -58,6 +59,7 @@ void GridPlannerNodelet::onInit() {
   try {
     ParamReader p = ParamReader::fromNodeHandle(pnh);
     params_ = readPlannerParams(p);
+    p.ignore("live");  // LiveParams' own copies
     p.rejectUnknown();
   } catch (const std::exception& e) {
     NODELET_FATAL("invalid parameter %s", e.what());
@@ -70,6 +72,11 @@ void GridPlannerNodelet::onInit() {
     else NODELET_ERROR("%s; the grid is made over the body positions seen instead", message.c_str());
   }
   arm_ = std::make_unique<RosReachArm>(nh, params_, stop_);
+  live_ = livePlannerParams(pnh, [this](const PlannerParams& p) {
+    std::lock_guard<std::mutex> lock(params_mutex_);
+    params_.reach = p.reach;
+    params_.value_iteration = p.value_iteration;
+  });
   path_pub_ = pnh.advertise<ImagePath>("path", 1, true);
   markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   debug_pub_ = pnh.advertise<sensor_msgs::Image>("debug_image", 1);
@@ -86,14 +93,8 @@ void GridPlannerNodelet::onInit() {
     std::lock_guard<std::mutex> lock(mutex_);
     if (m->found && seen_.size() < 1000000) seen_.emplace_back(m->position.x, m->position.y);
   });
-  image_sub_ = nh.subscribe<sensor_msgs::Image>("stereo/left/image_raw", 1, [this](const sensor_msgs::ImageConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    image_ = m;
-  });
-  info_sub_ = nh.subscribe<sensor_msgs::CameraInfo>("stereo/left/camera_info", 1, [this](const sensor_msgs::CameraInfoConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    info_ = m;
-  });
+  image_ = std::make_unique<LatestMessage<sensor_msgs::Image>>(nh, "stereo/left/image_raw");
+  info_ = std::make_unique<LatestMessage<sensor_msgs::CameraInfo>>(nh, "stereo/left/camera_info");
   status_sub_ = nh.subscribe<ExperimentStatus>("experiment/status", 1000, [this](const ExperimentStatusConstPtr& m) {
     if (m->phase_done && m->phase == params_.learn_phase) {  // learning is over: the grid is made and saved now
       std::string why;
@@ -127,11 +128,9 @@ planning::GridPlanner* GridPlannerNodelet::planner(std::string& why) {
 void GridPlannerNodelet::execute(const ReachGoalConstPtr& goal) {
   ReachResult result;
   const Eigen::Vector2d target(goal->target.x, goal->target.y);
-  std::shared_ptr<const jacobian::JacobianGrid> jacobians;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    jacobians = jacobians_;
-  }
+  std::unique_lock<std::mutex> lock(mutex_);
+  const std::shared_ptr<const jacobian::JacobianGrid> jacobians = jacobians_;
+  lock.unlock();
   std::lock_guard<std::mutex> use(use_mutex_);
   planning::GridPlanner* plan = planner(result.reason);
   if (!std::isfinite(target.x()) || !std::isfinite(target.y())) {
@@ -139,7 +138,10 @@ void GridPlannerNodelet::execute(const ReachGoalConstPtr& goal) {
   } else if (!jacobians) {
     result.reason = "no jacobian_grid yet (is the JacobianEstimator running or a Jacobian model loaded?)";
   } else if (plan) {
+    std::unique_lock<std::mutex> params_lock(params_mutex_);
     planning::ReachConfig config = params_.reach;
+    plan->setConfig(params_.value_iteration);  // a live gamma, from this goal on
+    params_lock.unlock();
     if (goal->max_steps > 0) config.max_steps = static_cast<int>(std::min<std::uint32_t>(goal->max_steps, 100000));
     try {
       const planning::ReachObservation start = arm_->observeNow();
@@ -181,10 +183,8 @@ void GridPlannerNodelet::save() {
 
 void GridPlannerNodelet::publish(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& target, bool done,
                                  bool success) {
-  std::unique_lock<std::mutex> lock(mutex_);
-  const sensor_msgs::ImageConstPtr image = image_;
-  const sensor_msgs::CameraInfoConstPtr info = info_;
-  lock.unlock();
+  const sensor_msgs::ImageConstPtr image = image_->get();
+  const sensor_msgs::CameraInfoConstPtr info = info_->get();
   path_pub_.publish(ImagePathConstPtr(toPathMessage(path, target, done, success, info ? info->header.frame_id : "")));
   if (info) markers_pub_.publish(visualization_msgs::MarkerArrayConstPtr(plannerMarkers(*planner_, path, target, *info)));
   if (!image || debug_pub_.getNumSubscribers() == 0) return;

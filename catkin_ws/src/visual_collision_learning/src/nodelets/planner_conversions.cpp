@@ -25,6 +25,14 @@ geometry_msgs::Point point(const Eigen::Vector2d& px) {
 
 }  // namespace
 
+std::unique_ptr<LiveParams<GridPlannerLiveConfig>> livePlannerParams(const ros::NodeHandle& private_nh,
+                                                                     std::function<void(const PlannerParams&)> apply) {
+  return std::make_unique<LiveParams<GridPlannerLiveConfig>>(private_nh, [private_nh, apply] {
+    ParamReader p = ParamReader::fromNodeHandle(private_nh);
+    apply(readPlannerParams(p));
+  });
+}
+
 PlannerParams readPlannerParams(ParamReader& p) {
   PlannerParams out;
   ParamReader grid = p.child("grid");

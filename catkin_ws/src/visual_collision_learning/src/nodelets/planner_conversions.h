@@ -2,9 +2,11 @@
 
 // The GridPlanner nodelet's pieces: its parameters, the arm as the reach loop drives it over ROS topics, and its
 // rviz markers.
+#include "live_params.h"
 #include "param_reader.h"
 #include "ros_experiment_ports.h"
 
+#include "visual_collision_learning/GridPlannerLiveConfig.h"
 #include "visual_collision_learning/ImagePath.h"
 #include "visual_collision_learning/ReachAction.h"
 #include "visual_collision_learning/jacobian/jacobian_grid.h"
@@ -17,6 +19,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -35,6 +38,11 @@ struct PlannerParams {
   std::string model_path, load_model;
   std::string learn_phase = "jacobian_learning";  ///< at its end (experiment/status) the grid is made; "": at the first goal
 };
+
+/// The planner's live parameters (cfg/GridPlannerLive.cfg, <planner>/live): on a change, `apply` gets every
+/// parameter read again and validated as at load; a refused value is logged and the old ones stay.
+std::unique_ptr<LiveParams<GridPlannerLiveConfig>> livePlannerParams(const ros::NodeHandle& private_nh,
+                                                                     std::function<void(const PlannerParams&)> apply);
 
 /// Reads and validates every parameter of the planner's private namespace. @throws ParamError or ConfigError
 /// naming the parameter.

@@ -99,6 +99,11 @@ std::array<int, kActionCount> steps(int m1) { return {-m1, m1, -1, 1}; }
 
 }  // namespace
 
+void GridPlanner::setConfig(const ValueIterationConfig& config) {
+  config.validate();
+  config_ = config;
+}
+
 GridPlanner::GridPlanner(const ImageGrid& grid, const ValueIterationConfig& config) : grid_(grid), config_(config) {
   grid_.validate();
   config_.validate();

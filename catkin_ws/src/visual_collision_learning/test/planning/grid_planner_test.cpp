@@ -137,6 +137,21 @@ TEST(GridPlanner, ValuesAreTheDiscountedStepsToTheTarget) {
   EXPECT_EQ(path(p, 0), (std::vector<int>{0, 5, 10, 11, 12}));  // ties: down before right
 }
 
+TEST(GridPlanner, AnotherDiscountFromTheNextSolveOnAndABadOneRefused) {
+  planning::GridPlanner p(fiveByFive());
+  p.setTarget(12);
+  p.solve();
+  planning::ValueIterationConfig c;
+  c.gamma = 0.5;
+  p.setConfig(c);  // a live gamma (planner/live)
+  p.solve();
+  EXPECT_NEAR(p.value(13), -1.0, 1e-9);         // one step: -1 whatever gamma
+  EXPECT_NEAR(p.value(14), -1.0 - 0.5, 1e-9);   // two: -(1 + gamma)
+  c.gamma = 1.0;
+  EXPECT_THROW(p.setConfig(c), visual_collision_learning::ConfigError);
+  EXPECT_DOUBLE_EQ(p.config().gamma, 0.5);  // refused: the old one stays
+}
+
 TEST(GridPlanner, ABlockedTransitionIsRoutedAround) {
   planning::GridPlanner p(fiveByFive());
   p.setTarget(14);  // (4, 2)

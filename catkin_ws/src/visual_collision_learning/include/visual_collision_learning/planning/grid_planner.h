@@ -97,6 +97,8 @@ class GridPlanner {
 
   const ImageGrid& grid() const { return grid_; }
   const ValueIterationConfig& config() const { return config_; }
+  /// Another discount or tolerance from the next solve() on (values are stale until then). @throws ConfigError.
+  void setConfig(const ValueIterationConfig& config);
 
  private:
   int next(int cell, Action action) const;
