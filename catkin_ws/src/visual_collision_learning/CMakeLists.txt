@@ -41,7 +41,7 @@ add_service_files(FILES SetObstacles.srv)
 add_action_files(FILES Reach.action)
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs std_msgs)
 # What a researcher tunes live (rqt_reconfigure), validated by the nodelets' own YAML readers (src/nodelets/live_params.h).
-generate_dynamic_reconfigure_options(cfg/BodyDetectorLive.cfg cfg/GridPlannerLive.cfg)
+generate_dynamic_reconfigure_options(cfg/BodyDetectorLive.cfg cfg/CollisionLearnerLive.cfg cfg/GridPlannerLive.cfg)
 
 catkin_package(
   INCLUDE_DIRS include

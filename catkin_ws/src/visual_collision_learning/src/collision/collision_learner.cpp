@@ -142,6 +142,19 @@ CollisionLearner::CollisionLearner(const CollisionLearnerConfig& config,
   }
 }
 
+void CollisionLearner::setLiveConfig(const CollisionLearnerConfig& config) {
+  config.validate();
+  std::vector<std::unique_ptr<CollisionRecognizer>> recognizers;
+  for (const std::string& name : config_.recognizers) {  // the same recognisers, on the same memory
+    recognizers.push_back(makeCollisionRecognizer(name, memory_, config.paper, config.consistent));
+  }
+  switcher_.setConfig(config.switcher);  // the last that can throw
+  recognizers_ = std::move(recognizers);
+  config_.switcher = config.switcher;
+  config_.paper = config.paper;
+  config_.consistent = config.consistent;
+}
+
 void CollisionLearner::setJacobianGrid(std::shared_ptr<const jacobian::JacobianGrid> grid) {
   grid_ = nonNull(std::move(grid), "Jacobian grid");
   switcher_.replaceModel(0, std::make_unique<JacobianTransitionModel>(grid_));

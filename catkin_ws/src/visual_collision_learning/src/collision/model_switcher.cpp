@@ -21,6 +21,15 @@ void ModelSwitcherConfig::validate() const {
   }
 }
 
+void ModelSwitcher::setConfig(const ModelSwitcherConfig& config) {
+  config.validate();
+  if (models_.size() > static_cast<std::size_t>(config.max_models)) {
+    throw ConfigError("collision.switcher.max_models", mustBe(">= the " + std::to_string(models_.size()) +
+                                                              " models made", config.max_models));
+  }
+  config_ = config;
+}
+
 ModelSwitcher::ModelSwitcher(std::vector<std::unique_ptr<StateTransitionModel>> models, ModelFactory factory,
                              const ModelSwitcherConfig& config)
     : models_(std::move(models)), factory_(std::move(factory)), config_(config) {

@@ -8,8 +8,10 @@
 #include "feature_conversions.h"
 #include "jacobian_conversions.h"
 #include "learning_switches.h"
+#include "live_params.h"
 
 #include "visual_collision_learning/BodyObservation.h"
+#include "visual_collision_learning/CollisionLearnerLiveConfig.h"
 #include "visual_collision_learning/FeatureFrame.h"
 #include "visual_collision_learning/JacobianGrid.h"
 #include "visual_collision_learning/StepResult.h"
@@ -46,7 +48,6 @@ class CollisionLearnerNodelet : public nodelet::Nodelet {
   ros::Subscriber features_sub_, step_sub_, body_sub_, cluster_sub_, grid_sub_;
   ros::ServiceServer set_learning_srv_;
   ros::Publisher state_pub_;
-
   // Processing state
   std::mutex mutex_;
   collision::CollisionLearnerConfig config_;
@@ -55,6 +56,7 @@ class CollisionLearnerNodelet : public nodelet::Nodelet {
   std::string noise_store_path_, memory_path_;
   bool memory_dirty_ = false;
   std::unique_ptr<LearningSwitches> switches_;
+  std::unique_ptr<LiveParams<CollisionLearnerLiveConfig>> live_;  // switch scale, recogniser thresholds
   std::uint32_t last_processed_ = 0;  // the command last stepped: where a learning switch falls
   std::unique_ptr<CollisionPictures> pictures_;
 };
@@ -75,6 +77,7 @@ void CollisionLearnerNodelet::onInit() {
     p.get("load_memory", load_path);
     p.get("replay_learning_switches", replay_switches);
     body_topic = readBodyTopic(p);
+    p.ignore("live");  // LiveParams' own copies
     p.rejectUnknown();
     learner_ = std::make_unique<collision::CollisionLearner>(config_, std::make_shared<jacobian::JacobianGrid>(),
                                                              std::make_shared<vision::NoiseFeatureStore>());
@@ -94,6 +97,12 @@ void CollisionLearnerNodelet::onInit() {
   pictures_ = std::make_unique<CollisionPictures>(nh, pnh);
   set_learning_srv_ = pnh.advertiseService("set_learning", &CollisionLearnerNodelet::onSetLearning, this);
   switches_ = std::make_unique<LearningSwitches>(pnh, replay_switches);
+  live_ = std::make_unique<LiveParams<CollisionLearnerLiveConfig>>(pnh, [this, &pnh] {
+    ParamReader p = ParamReader::fromNodeHandle(pnh);
+    const collision::CollisionLearnerConfig config = readCollisionLearnerConfig(p);
+    std::lock_guard<std::mutex> lock(mutex_);
+    learner_->setLiveConfig(config);
+  });
   features_sub_ = nh.subscribe<FeatureFrame>("features", 20, [this](const FeatureFrameConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     auto frame = std::make_shared<Frame>(Frame{m, fromMessage(*m)});

@@ -422,3 +422,25 @@ TEST(CollisionLearner, FeaturesSeenOnTheMovingBodyAreNotMemorised) {
   EXPECT_EQ(r.filtered.dropped[0].reason, collision::DropReason::kBodyFeature);
   EXPECT_THROW(learner.addBodyFeatures(seen, {9}), std::invalid_argument);
 }
+
+TEST(CollisionLearner, LiveParametersChangeTheSwitcherAndRecognisersOnly) {
+  collision::CollisionLearner learner(collision::CollisionLearnerConfig(), uniformGrid(), noiseStore());
+  collision::CollisionLearnerConfig live;
+  live.switcher.sigma_px = 4.0;
+  live.consistent.min_matches = 5;
+  live.paper.ratio = 0.7;
+  const bool learning = learner.config().learning;
+  live.learning = !learning;       // not a live parameter: the driver's switch stays
+  live.memory.max_entries = 7;     // nor is the memory's size
+  learner.setLiveConfig(live);
+  EXPECT_DOUBLE_EQ(learner.switcher().config().sigma_px, 4.0);
+  EXPECT_EQ(learner.config().consistent.min_matches, 5);
+  EXPECT_DOUBLE_EQ(learner.config().paper.ratio, 0.7);
+  EXPECT_EQ(learner.config().learning, learning);
+  EXPECT_NE(learner.config().memory.max_entries, 7);
+  collision::CollisionLearnerConfig bad = live;
+  bad.consistent.ratio = 0.0;  // out of (0, 1]: refused, nothing changes
+  EXPECT_THROW(learner.setLiveConfig(bad), collision::ConfigError);
+  EXPECT_DOUBLE_EQ(learner.config().consistent.ratio, collision::CollisionLearnerConfig().consistent.ratio);
+  EXPECT_DOUBLE_EQ(learner.switcher().config().sigma_px, 4.0);
+}

@@ -95,6 +95,20 @@ TEST(ModelSwitcher, ResponsibilitiesOfErrors0And10WithSigma5) {
   EXPECT_DOUBLE_EQ(r.predictions[1].y(), 68.0);
 }
 
+TEST(ModelSwitcher, AnotherSigmaFromTheNextTransitionOnTheModelsKept) {
+  collision::ModelSwitcher switcher(shifts({{0, 0}, {6, 8}}), nullptr, config(1.0, 20.0));
+  const Eigen::Vector2d x(50, 60);
+  switcher.setConfig(config(5.0, 20.0));  // a live sigma (collision_learner/live)
+  const collision::SwitchResult r = switcher.evaluate(at(x), x);
+  EXPECT_EQ(switcher.modelCount(), 2u);
+  EXPECT_NEAR(r.responsibilities[0], 1.0 / (1.0 + std::exp(-2.0)), 1e-15);  // as with sigma 5 from the start
+  EXPECT_THROW(switcher.setConfig(config(0.0, 20.0)), collision::ConfigError);
+  collision::ModelSwitcherConfig fewer = config(5.0, 20.0);
+  fewer.max_models = 1;  // two models are made: refused, nothing changes
+  EXPECT_THROW(switcher.setConfig(fewer), collision::ConfigError);
+  EXPECT_DOUBLE_EQ(switcher.config().sigma_px, 5.0);
+}
+
 TEST(ModelSwitcher, ThreeModelsAndTheArgmax) {
   // e = (10, 0, 5), sigma = 5: exponents (-2, 0, -0.5).
   collision::ModelSwitcher switcher(shifts({{10, 0}, {0, 0}, {0, -5}}), nullptr, config(5.0, 20.0, 3));

@@ -22,6 +22,7 @@ class LiveParamsTest(unittest.TestCase):
         rospy.Subscriber('/rosout', Log, lambda m: cls.logs.append(m.msg), queue_size=100)
         cls.detector = dynamic_reconfigure.client.Client('/body_detector/live', timeout=30)
         cls.planner = dynamic_reconfigure.client.Client('/planner/live', timeout=30)
+        cls.learner = dynamic_reconfigure.client.Client('/collision_learner/live', timeout=30)
 
     def said(self, text, timeout=5.0):
         deadline = time.time() + timeout
@@ -45,6 +46,11 @@ class LiveParamsTest(unittest.TestCase):
         self.assertAlmostEqual(rospy.get_param('/body_detector/matching/ratio'), 0.75)
         self.assertEqual(rospy.get_param('/body_detector/min_cluster_size'), 7)
         self.assertTrue(self.said('/body_detector/live: live parameters applied'), self.logs[-5:])
+        reply = self.learner.update_configuration({'switcher__sigma_px': 4.0, 'consistent__min_matches': 5})
+        self.assertAlmostEqual(reply['switcher__sigma_px'], 4.0)
+        self.assertAlmostEqual(rospy.get_param('/collision_learner/switcher/sigma_px'), 4.0)
+        self.assertEqual(rospy.get_param('/collision_learner/consistent/min_matches'), 5)
+        self.assertTrue(self.said('/collision_learner/live: live parameters applied'), self.logs[-5:])
         reply = self.planner.update_configuration({'value_iteration__gamma': 0.5})
         self.assertAlmostEqual(reply['value_iteration__gamma'], 0.5)
         self.assertAlmostEqual(rospy.get_param('/planner/value_iteration/gamma'), 0.5)
@@ -60,7 +66,12 @@ class LiveParamsTest(unittest.TestCase):
         self.assertAlmostEqual(reply['value_iteration__gamma'], gamma)
         self.assertAlmostEqual(rospy.get_param('/planner/value_iteration/gamma'), gamma)
         self.assertTrue(self.said('value_iteration.gamma'), 'no error naming gamma: %s' % self.logs[-5:])
-        # Both nodelets run on: they answer again.
+        sigma = self.learner.get_configuration(timeout=10)['switcher__sigma_px']
+        reply = self.learner.update_configuration({'switcher__sigma_px': 0.0})  # sigma in (0, 1e4]
+        self.assertAlmostEqual(reply['switcher__sigma_px'], sigma)
+        self.assertAlmostEqual(rospy.get_param('/collision_learner/switcher/sigma_px'), sigma)
+        self.assertTrue(self.said('switcher.sigma_px'), 'no error naming sigma_px: %s' % self.logs[-5:])
+        # The nodelets run on: they answer again.
         self.assertAlmostEqual(self.detector.update_configuration({'matching__ratio': 0.8})['matching__ratio'], 0.8)
 
 

@@ -202,6 +202,10 @@ class CollisionLearner {
   void addBodyFeatures(const vision::FeatureSet& after, const std::vector<int>& members);
   const vision::NoiseFeatureStore& bodyFeatures() const { return body_features_; }
 
+  /// The switcher's and the recognisers' parameters of `config` (collision_learner/live) from the next step on; the
+  /// models, the memory and everything else kept. @throws ConfigError naming a bad value (nothing changes then).
+  void setLiveConfig(const CollisionLearnerConfig& config);
+
   /// Learning on (memorise on blocked steps) or off (recognition only: the memory is never changed).
   void setLearning(bool enabled) { config_.learning = enabled; }
 

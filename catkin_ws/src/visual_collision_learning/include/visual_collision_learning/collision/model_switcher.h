@@ -89,6 +89,9 @@ class ModelSwitcher {
 
   /// The validated configuration.
   const ModelSwitcherConfig& config() const { return config_; }
+  /// Another sigma or threshold from the next transition on, the models kept. @throws ConfigError out of range, or
+  /// for fewer max_models than models made (nothing changes then).
+  void setConfig(const ModelSwitcherConfig& config);
 
  private:
   void evaluateAll(const Transition& transition, const Eigen::Vector2d& observed_px, SwitchResult& result) const;
