@@ -6,6 +6,7 @@
   <arg name="scene" default="$(find visual_collision_learning)/config/scenes/default.yaml"/>
   <arg name="config" default="$(find visual_collision_learning)/config/experiment.yaml"/>
   <arg name="results_dir" default="$(find visual_collision_learning)/../../../results/latest"/>
+  <arg name="record_features" default="false" doc="true: the bag holds the SIFT features too (+0.5 MB a frame); offline.launch recomputes them either way"/>
   <arg name="record" default="false" doc="true: results_dir/experiment.bag, what offline.launch re-runs and replay.launch shows (~0.8 MB a frame, lz4)"/>
   <arg name="rviz" default="false"/>
   <arg name="phases" default="all" doc="comma-separated phase names, or all"/>
@@ -80,8 +81,9 @@
        ground_truth/labels ground_truth/state
        body body/tracked jacobian_grid collision_state planner/path jacobian_estimator/predictions
        markers jacobian_estimator/markers planner/markers collision_learner/markers planner/debug_image /tf /tf_static"/>
+  <arg name="record_feature_topic" value="$(eval 'features' if record_features else '')"/>
   <!-- rosbag needs the folder before the evaluator makes it: the prefix makes it first. -->
   <node if="$(arg record)" pkg="rosbag" type="record" name="record"
         launch-prefix="bash -c 'mkdir -p $(arg results_dir) &amp;&amp; exec &quot;$0&quot; &quot;$@&quot;'"
-        args="--lz4 -O $(arg results_dir)/experiment.bag $(arg record_topics)"/>
+        args="--lz4 -O $(arg results_dir)/experiment.bag $(arg record_topics) $(arg record_feature_topic)"/>
 </launch>
