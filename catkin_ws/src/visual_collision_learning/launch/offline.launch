@@ -11,6 +11,9 @@
   <arg name="config" default="$(find visual_collision_learning)/config/experiment.yaml" doc="the recorded run's config"/>
   <arg name="noise" default="" doc="the recorded run's noise:= (the evaluator reports it; the images already carry it)"/>
   <arg name="body" default="tracked"/>
+  <arg name="sift_scale" default="" doc="the recorded run's sift_scale:="/>
+  <arg name="models_dir" default="" doc="the recorded run's models_dir:= (the learners start from the same models)"/>
+  <arg name="body_model" default="" doc="the recorded run's body_model:="/>
   <arg name="timeout" default="20.0" doc="wait at most this long for one of the learners' outputs the bag holds [s]; then the player says so and goes on"/>
   <arg name="manager" default="vcl_manager"/>
 
@@ -25,6 +28,9 @@
     <arg name="results_dir" value="$(arg results_dir)"/>
     <arg name="scene" value="$(arg scene)"/>
     <arg name="body" value="$(arg body)"/>
+    <arg name="sift_scale" value="$(arg sift_scale)"/>
+    <arg name="models_dir" value="$(arg models_dir)"/>
+    <arg name="body_model" value="$(arg body_model)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="replay_learning_switches" value="true"/>
   </include>
@@ -38,7 +44,7 @@
 
   <!-- Only the inputs: what the learners made live (features, body, grid, collision states) is made again. Played
        at the learners' pace, not the bag's clock (scripts/offline_player.py says why). -->
-  <node pkg="visual_collision_learning" type="offline_player.py" name="offline_player" output="screen">
+  <node pkg="visual_collision_learning" type="offline_player.py" name="offline_player" output="screen" required="true">
     <param name="bag" value="$(arg bag)"/>
     <param name="timeout" value="$(arg timeout)"/>
   </node>

@@ -1615,9 +1615,10 @@ def as_node(args):
     matching_lock = threading.Lock()  # the body and its matches arrive on two callback threads
 
     def keep(kind, stamp, value):
-        recent[kind][stamp] = value
-        while len(recent[kind]) > 12:
-            del recent[kind][min(recent[kind])]
+        with matching_lock:  # the drawing reads these on another thread
+            recent[kind][stamp] = value
+            while len(recent[kind]) > 12:
+                del recent[kind][min(recent[kind])]
 
     def try_matching(stamp):
         with matching_lock:

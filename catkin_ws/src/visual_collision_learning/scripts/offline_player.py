@@ -12,6 +12,7 @@ one output (then it says which and goes on), ~ready (topics whose publishers mus
 and the evaluator), ~wait_subscribers [s] for them and for every input to have a subscriber.
 """
 import sys
+import threading
 import time
 
 import rosbag
@@ -34,10 +35,12 @@ class Pace:
 
     def __init__(self, topics):
         self.seen = {t: 0 for t in topics}
+        self.lock = threading.Lock()
         self.subs = [rospy.Subscriber(t, rospy.AnyMsg, self._count, callback_args=t, queue_size=1000) for t in topics]
 
     def _count(self, _msg, topic):
-        self.seen[topic] += 1
+        with self.lock:  # one thread per publisher connection
+            self.seen[topic] += 1
 
     def wait(self, topic, count, timeout):
         deadline = time.monotonic() + timeout
@@ -90,7 +93,8 @@ def main():
     while True:
         advertised = {topic for topic, _ in rospy.get_published_topics()}
         lonely = [RENAMED.get(t, t) for t, p in pubs.items() if p.get_num_connections() == 0] + \
-            [t + ' (no publisher)' for t in ready if t not in advertised]
+            [t + ' (no publisher)' for t in ready if t not in advertised] + \
+            [s.name + ' (not connected to the pace)' for s in pace.subs if s.get_num_connections() == 0]
         if not lonely:
             break
         if time.monotonic() > deadline or rospy.is_shutdown():
@@ -102,7 +106,7 @@ def main():
 
     total = sum(info[t].message_count for t in played)
     recorded = {t: 0 for t in pace.seen}  # outputs the bag holds so far
-    late, sent, started = 0, 0, time.monotonic()
+    late, sent, started, done = 0, 0, time.monotonic(), False
     for topic, msg, t in bag.read_messages(topics=played + list(pace.seen)):
         if rospy.is_shutdown():
             return
@@ -120,13 +124,21 @@ def main():
                 recorded[out] = pace.seen[out]  # wait no longer for the ones that did not come
         clock.publish(Clock(clock=t))
         pubs[topic].publish(msg)
+        done = done or (topic == 'experiment/status' and msg.experiment_done)
         sent += 1
         if sent % 1000 == 0:
             rospy.loginfo('offline_player: %d/%d messages, %.0f s', sent, total, time.monotonic() - started)
     for out, count in recorded.items():
-        pace.wait(out, count, timeout)
+        if not pace.wait(out, count, timeout) and not rospy.is_shutdown():
+            late += 1
+            rospy.logwarn('offline_player: the re-run ends with %d %s where the bag has %d', pace.seen[out], out, count)
     rospy.loginfo('offline_player: played %d messages of %s in %.0f s; %s', sent, path, time.monotonic() - started,
                   'every output came as recorded' if late == 0 else '%d waits timed out' % late)
+    if not done:
+        # An interrupted live run: the evaluator waits for experiment_done for ever, and so would the report.
+        rospy.logfatal('offline_player: %s holds no experiment/status with experiment_done (an interrupted run?): '
+                       'no metrics will be written', path)
+        sys.exit(1)
     # The evaluator writes on its own timer after the driver's last status; keep the clock and the node alive until
     # the launch ends (the report node is required).
     rospy.spin()

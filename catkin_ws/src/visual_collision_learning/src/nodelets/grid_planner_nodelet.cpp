@@ -35,8 +35,9 @@ class GridPlannerNodelet : public nodelet::Nodelet {
   void save();
   void publish(const std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& target, bool done, bool success);
 
-  PlannerParams params_;
-  std::mutex params_mutex_;  // the live parameters change params_' reach and value_iteration between goals
+  PlannerParams params_;       // as loaded: RosReachArm and makePlanner read it from other threads, never written after
+  PlannerParams live_params_;  // params_ with the live changes, under params_mutex_; a goal takes its reach and gamma
+  std::mutex params_mutex_;
   std::unique_ptr<LiveParams<GridPlannerLiveConfig>> live_;
   std::atomic<bool> stop_{false};
   std::unique_ptr<RosReachArm> arm_;
@@ -72,10 +73,10 @@ void GridPlannerNodelet::onInit() {
     else NODELET_ERROR("%s; the grid is made over the body positions seen instead", message.c_str());
   }
   arm_ = std::make_unique<RosReachArm>(nh, params_, stop_);
+  live_params_ = params_;
   live_ = livePlannerParams(pnh, [this](const PlannerParams& p) {
     std::lock_guard<std::mutex> lock(params_mutex_);
-    params_.reach = p.reach;
-    params_.value_iteration = p.value_iteration;
+    live_params_ = p;
   });
   path_pub_ = pnh.advertise<ImagePath>("path", 1, true);
   markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
@@ -139,8 +140,8 @@ void GridPlannerNodelet::execute(const ReachGoalConstPtr& goal) {
     result.reason = "no jacobian_grid yet (is the JacobianEstimator running or a Jacobian model loaded?)";
   } else if (plan) {
     std::unique_lock<std::mutex> params_lock(params_mutex_);
-    planning::ReachConfig config = params_.reach;
-    plan->setConfig(params_.value_iteration);  // a live gamma, from this goal on
+    planning::ReachConfig config = live_params_.reach;
+    plan->setConfig(live_params_.value_iteration);  // a live gamma, from this goal on
     params_lock.unlock();
     if (goal->max_steps > 0) config.max_steps = static_cast<int>(std::min<std::uint32_t>(goal->max_steps, 100000));
     try {

@@ -9,6 +9,7 @@
 #include <boost/thread/recursive_mutex.hpp>
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -38,23 +39,48 @@ class LiveParams {
     if (!started_) {  // the server's first call, with the values just copied from the YAML
       started_ = true;
       last_ = config;
+      last_values_ = values(config);
+      warnClamped();
       return;
     }
-    config.__toServer__(live_nh_);
-    copy(live_nh_, pnh_, true);
+    const std::map<std::string, XmlRpc::XmlRpcValue> now = values(config);
+    // Only what changed reaches the nodelet: a value the sliders clamped, or a .cfg default for a key the YAML lacks,
+    // stays out until someone moves it.
+    for (const auto& [name, value] : now) {
+      if (value.toXml() != last_values_.at(name).toXml()) pnh_.setParam(nestedParamName(name), value);
+    }
     try {
       reload_();
       last_ = config;
+      last_values_ = now;
       ROS_INFO("%s: live parameters applied", live_nh_.getNamespace().c_str());
     } catch (const std::exception& e) {
       ROS_ERROR("%s: refused (%s); the old values stay", live_nh_.getNamespace().c_str(), e.what());
+      for (const auto& [name, value] : last_values_) pnh_.setParam(nestedParamName(name), value);
       config = last_;
-      config.__toServer__(live_nh_);
-      copy(live_nh_, pnh_, true);
     }
   }
 
-  /// Each .cfg parameter from `from` to `to`, flat names on the live side, nested ones on the nodelet's.
+  /// Each .cfg parameter of `config` by its flat name, as the parameter server would hold it.
+  std::map<std::string, XmlRpc::XmlRpcValue> values(const ConfigT& config) const {
+    config.__toServer__(live_nh_);
+    std::map<std::string, XmlRpc::XmlRpcValue> out;
+    for (const auto& d : ConfigT::__getParamDescriptions__()) live_nh_.getParam(d->name, out[d->name]);
+    return out;
+  }
+
+  /// Says where the live value is not the nodelet's (the YAML's value lies outside the .cfg's range, or is absent).
+  void warnClamped() const {
+    for (const auto& [name, value] : last_values_) {
+      XmlRpc::XmlRpcValue yaml;
+      if (!pnh_.getParam(nestedParamName(name), yaml) || yaml.toXml() != value.toXml()) {
+        ROS_WARN("%s: %s shows %s, the nodelet uses %s (outside the live range, or not in the YAML)",
+                 live_nh_.getNamespace().c_str(), name.c_str(), value.toXml().c_str(), yaml.toXml().c_str());
+      }
+    }
+  }
+
+  /// Each .cfg parameter from the nodelet's nested name to the live side's flat one.
   void copy(const ros::NodeHandle& from, const ros::NodeHandle& to, bool to_nested) const {
     for (const auto& d : ConfigT::__getParamDescriptions__()) {
       const std::string flat = d->name, nested = nestedParamName(d->name);
@@ -68,6 +94,7 @@ class LiveParams {
   boost::recursive_mutex mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<ConfigT>> server_;
   ConfigT last_;
+  std::map<std::string, XmlRpc::XmlRpcValue> last_values_;
   bool started_ = false;
 };
 

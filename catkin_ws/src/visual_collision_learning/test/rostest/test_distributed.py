@@ -5,6 +5,7 @@ metrics are those of a healthy body acquisition (every probe answered, the body 
 import json
 import os
 import shutil
+import signal
 import sys
 import tempfile
 import time
@@ -26,6 +27,8 @@ NODELETS = ['simulator', 'feature_extractor', 'body_detector', 'body_tracker', '
 class DistributedTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
+        # rostest ends a test over its time-limit with SIGINT (KeyboardInterrupt: the stops in finally run) or SIGTERM.
+        signal.signal(signal.SIGTERM, lambda *_: sys.exit(1))
         cls.tmp = tempfile.mkdtemp(prefix='vcl_distributed_')
         pkg_dir = rospkg.RosPack().get_path(PKG)
         config = small_config(pkg_dir, os.path.join(cls.tmp, 'short.yaml'),

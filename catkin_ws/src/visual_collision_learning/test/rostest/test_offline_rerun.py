@@ -58,6 +58,8 @@ def load(path):
 class OfflineRerunTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
+        # rostest ends a test over its time-limit with SIGINT (KeyboardInterrupt: the stops in finally run) or SIGTERM.
+        signal.signal(signal.SIGTERM, lambda *_: sys.exit(1))
         cls.tmp = tempfile.mkdtemp(prefix='vcl_offline_rerun_')
         cls.pkg_dir = rospkg.RosPack().get_path(PKG)
         cls.env = dict(os.environ, PATH='/usr/bin:' + os.environ.get('PATH', ''))
