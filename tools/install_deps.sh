@@ -15,7 +15,7 @@ if [ -f /opt/ros/noetic/setup.bash ]; then
 else
   ROS="catkin python3-catkin-pkg catkin-lint ros-core-dev libroscpp-dev libnodeletlib-dev libnodelet-dev
     libnodeletlib-tools pluginlib-dev libimage-transport-dev libcv-bridge-dev libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure libtf2-ros-dev libactionlib-dev
-    libactionlib-msgs-dev librosbag-dev python3-rosbag librostest-dev python3-rostest python3-roslaunch
+    libactionlib-msgs-dev librosbag-dev python3-rosbag python3-roslib librostest-dev python3-rostest python3-roslaunch
     python3-rosmaster python3-rosnode python3-rostopic python3-rosunit python3-rosparam rospack-tools rosout rviz
     ros-message-generation ros-message-runtime libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev
     libvisualization-msgs-dev libtf2-msgs-dev libstd-srvs-dev libstereo-msgs-dev ros-stereo-image-proc

@@ -45,6 +45,7 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>roslib</exec_depend>
 
   <test_depend>python3-numpy</test_depend>
   <test_depend>python3-pil</test_depend>

@@ -16,6 +16,7 @@ import threading
 import time
 
 import rosbag
+import roslib.message
 import rospy
 from rosgraph_msgs.msg import Clock
 
@@ -79,11 +80,13 @@ def main():
     if absent:
         rospy.loginfo('offline_player: not in the bag (skipped): %s', ', '.join(absent))
     played = [t for t in inputs if t in info]
-    types = {}
-    for topic, msg, _ in bag.read_messages(topics=played):  # one message per topic is enough for the type
-        types.setdefault(topic, type(msg))
-        if len(types) == len(played):
-            break
+    # The installed message classes, by the bag's type names (reading a message of each would decompress the bag up
+    # to the reaching phase's first goal: 6 s for make demo's). rospy publishes the bag's messages through them.
+    types = {t: roslib.message.get_message_class(info[t].msg_type) for t in played}
+    unknown = ['%s (%s)' % (t, info[t].msg_type) for t, c in types.items() if c is None]
+    if unknown:
+        rospy.logfatal('offline_player: no message package for %s: is the workspace sourced?', ', '.join(unknown))
+        sys.exit(1)
     clock = rospy.Publisher('/clock', Clock, queue_size=10)
     pubs = {t: rospy.Publisher(RENAMED.get(t, t), types[t], queue_size=1000, latch=(t == 'experiment/status'))
             for t in played}

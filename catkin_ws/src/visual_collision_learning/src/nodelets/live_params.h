@@ -29,7 +29,11 @@ class LiveParams {
 
   LiveParams(const ros::NodeHandle& private_nh, Reload reload)
       : pnh_(private_nh), live_nh_(private_nh, "live"), reload_(std::move(reload)) {
-    copy(pnh_, live_nh_, false);  // start from the YAML's values, not the .cfg's defaults
+    // Start from the YAML's values, not the .cfg's defaults: the server reads its parameters at construction.
+    for (const auto& d : ConfigT::__getParamDescriptions__()) {
+      XmlRpc::XmlRpcValue value;
+      if (pnh_.getParam(nestedParamName(d->name), value)) live_nh_.setParam(d->name, value);
+    }
     server_ = std::make_unique<dynamic_reconfigure::Server<ConfigT>>(mutex_, live_nh_);
     server_->setCallback([this](ConfigT& config, std::uint32_t) { onChange(config); });
   }
@@ -77,15 +81,6 @@ class LiveParams {
         ROS_WARN("%s: %s shows %s, the nodelet uses %s (outside the live range, or not in the YAML)",
                  live_nh_.getNamespace().c_str(), name.c_str(), value.toXml().c_str(), yaml.toXml().c_str());
       }
-    }
-  }
-
-  /// Each .cfg parameter from the nodelet's nested name to the live side's flat one.
-  void copy(const ros::NodeHandle& from, const ros::NodeHandle& to, bool to_nested) const {
-    for (const auto& d : ConfigT::__getParamDescriptions__()) {
-      const std::string flat = d->name, nested = nestedParamName(d->name);
-      XmlRpc::XmlRpcValue value;
-      if (from.getParam(to_nested ? flat : nested, value)) to.setParam(to_nested ? nested : flat, value);
     }
   }
 
