@@ -50,4 +50,10 @@
     <description>The actionlib server reach: value iteration on an image grid, dq = J(q)^+ dx with the learnt
       Jacobian grid, blocked transitions switched to the static model and planned around (paper Sec. 3.4).</description>
   </class>
+  <class name="visual_collision_learning/PositionCommandAdapter"
+         type="visual_collision_learning::PositionCommandAdapterNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>A real arm behind a joint position controller: MotorCommands to Float64MultiArray targets, each
+      answered on arm/step from the joint states once the motion ended, with one camera image stamped as it.</description>
+  </class>
 </library>
