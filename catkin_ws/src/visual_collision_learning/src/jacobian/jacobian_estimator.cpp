@@ -4,6 +4,7 @@
 #include "visual_collision_learning/jacobian/jacobian_grid_io.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 
@@ -44,9 +45,27 @@ void JacobianEstimator::resetTables() {
   node_pixel_.assign(n, Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN()));
 }
 
+std::string specMismatch(const JacobianGridSpec& file, const JacobianGridSpec& configured) {
+  auto text = [](const JacobianGridSpec& s) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%d x %d over q1 [%.6g, %.6g], q2 [%.6g, %.6g] rad", s.n1, s.n2, s.q_min[0],
+                  s.q_max[0], s.q_min[1], s.q_max[1]);
+    return std::string(buf);
+  };
+  const double tolerance = 1e-9;  // the file holds 17 digits: a value read back differs by rounding at most
+  if (file.n1 == configured.n1 && file.n2 == configured.n2 && (file.q_min - configured.q_min).cwiseAbs().maxCoeff() <= tolerance &&
+      (file.q_max - configured.q_max).cwiseAbs().maxCoeff() <= tolerance) {
+    return "";
+  }
+  return "for another arm or grid: its grid is " + text(file) + ", the configured one " + text(configured);
+}
+
 void JacobianEstimator::load(const std::string& path) {
   try {
-    grid_ = loadJacobianGrid(path);
+    JacobianGrid loaded = loadJacobianGrid(path);
+    const std::string mismatch = specMismatch(loaded.spec(), config_.grid);
+    if (!mismatch.empty()) throw JacobianGridFileError(path, mismatch);
+    grid_ = std::move(loaded);
   } catch (...) {  // whatever went wrong, that file is not to be overwritten
     if (model_path_ == path) model_path_.clear();
     throw;

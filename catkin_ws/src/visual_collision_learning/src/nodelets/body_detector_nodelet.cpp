@@ -2,6 +2,7 @@
 // command, clusters [v; p] by mean shift, publishes the cluster that moved most; keeps the noise features
 // (vision::NoiseFeatureCollector). Reads features and arm/step only: it works on a real arm's camera too.
 #include "feature_conversions.h"
+#include "input_checks.h"
 #include "live_params.h"
 #include "param_reader.h"
 
@@ -20,7 +21,6 @@
 #include <sensor_msgs/image_encodings.h>
 
 #include <algorithm>
-#include <cmath>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -86,14 +86,11 @@ void BodyDetectorNodelet::onInit() {
     NODELET_FATAL("invalid parameter %s", e.what());
     throw;
   }
-  if (!load_path.empty()) {
-    try {
-      noise_->load(load_path);
-      NODELET_INFO("loaded %zu noise features from %s", noise_->store().size(), load_path.c_str());
-    } catch (const std::exception& e) {
-      // Keep running with an empty store, and never overwrite the file that failed to load.
-      NODELET_ERROR("%s; starting with an empty noise store", e.what());
-    }
+  try {  // a file that fails to load is never overwritten (NoiseFeatureCollector::load); the store starts empty
+    if (!load_path.empty()) noise_->load(load_path);
+    if (!load_path.empty()) NODELET_INFO("loaded %zu noise features from %s", noise_->store().size(), load_path.c_str());
+  } catch (const std::exception& e) {
+    NODELET_ERROR("%s; starting with an empty noise store", e.what());
   }
   pairer_ = std::make_unique<vision::CommandFramePairer<Frame>>(static_cast<std::int64_t>(stamp_tolerance * 1e9),
                                                                  joint_tolerance);
@@ -114,19 +111,18 @@ void BodyDetectorNodelet::onInit() {
     try {
       frame->features = fromMessage(*msg);
     } catch (const std::exception& e) {
-      NODELET_ERROR_THROTTLE(1.0, "bad FeatureFrame: %s", e.what());
+      NODELET_ERROR_THROTTLE(1.0, "%s: features refused: %s", getName().c_str(), e.what());
       return;  // the detector reports the gap when the step arrives
     }
     std::lock_guard<std::mutex> lock(mutex_);
     pairer_->addFrame(static_cast<std::int64_t>(msg->header.stamp.toNSec()), frame);
     process();
   });
-  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, [this](const StepResultConstPtr& msg) {
-    const vision::StepInfo step = toStepInfo(*msg);
+  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, refusingBad<StepResult>(getName(), "arm/step", [this](const StepResultConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    pairer_->addStep(step);
+    pairer_->addStep(toStepInfo(*msg));
     process();
-  });
+  }));
   // The noise store is written once per phase (and when unloaded), not after every body.
   status_sub_ = nh.subscribe<ExperimentStatus>("experiment/status", 1000, [this](const ExperimentStatusConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -137,6 +133,8 @@ void BodyDetectorNodelet::onInit() {
   });
   image_sub_ = nh.subscribe<sensor_msgs::Image>("stereo/left/image_raw", 4, [this](const sensor_msgs::ImageConstPtr& msg) {
     if (debug_pub_.getNumSubscribers() == 0) return;  // the image is kept only to draw on
+    const std::string problem = imageProblem(*msg, nullptr);
+    if (!problem.empty()) { NODELET_ERROR_THROTTLE(1.0, "%s: stereo/left/image_raw refused: %s", getName().c_str(), problem.c_str()); return; }
     std::lock_guard<std::mutex> lock(mutex_);
     images_[msg->header.stamp.toNSec()] = msg;
     while (images_.size() > 8) images_.erase(images_.begin());

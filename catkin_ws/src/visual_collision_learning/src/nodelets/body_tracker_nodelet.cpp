@@ -4,6 +4,7 @@
 // Reads features, body, arm/step and experiment/status only: it works on a real arm's camera too.
 #include "body_tracking_conversions.h"
 #include "feature_conversions.h"
+#include "input_checks.h"
 
 #include "visual_collision_learning/ExperimentStatus.h"
 #include "visual_collision_learning/common/message_join.h"
@@ -20,7 +21,6 @@
 #include <optional>
 
 namespace visual_collision_learning {
-
 namespace {
 
 /// A frame's features and the header of the image they came from.
@@ -34,17 +34,18 @@ using FramePtr = std::shared_ptr<const Frame>;
 
 class BodyTrackerNodelet : public nodelet::Nodelet {
  private:
-
   void onInit() override;
   void track();
   void buildModel();
+  /// Drops the model if `frames` are of another size than its images (another camera); its file stays as it is.
+  void dropModelIfFor(const cv::Size& frames);
 
   ros::Subscriber features_sub_, step_sub_, body_sub_, status_sub_;
   ros::Publisher tracked_pub_;
-
   std::mutex mutex_;
-  std::string model_path_, learn_phase_;
-  std::string model_error_;  // why the model could not be built; every command is then answered with it
+  std::string model_path_, load_path_, learn_phase_;
+  cv::Size camera_size_;  // of the latest frame: the size of the images a learnt model is for
+  std::string model_error_;  // why there is no model (not built, dropped); every command is then answered with it
   std::unique_ptr<vision::BodyModelLearner> learner_;
   std::optional<vision::BodyTracker> tracker_;  // empty until a model is learnt or loaded
   std::unique_ptr<vision::CommandFramePairer<Frame>> pairer_;
@@ -55,7 +56,6 @@ class BodyTrackerNodelet : public nodelet::Nodelet {
 void BodyTrackerNodelet::onInit() {
   ros::NodeHandle& nh = getNodeHandle();
   ros::NodeHandle& pnh = getPrivateNodeHandle();
-  std::string load_path;
   double stamp_tolerance = 0.0, joint_tolerance = 1e-6;
   vision::BodyLocalizationParams localization;
   try {
@@ -70,34 +70,33 @@ void BodyTrackerNodelet::onInit() {
     if (!(stamp_tolerance >= 0 && stamp_tolerance < 10)) throw ParamError(p.fullName("stamp_tolerance") + ": must be in [0, 10) s");
     if (!(joint_tolerance >= 0 && joint_tolerance < 0.1)) throw ParamError(p.fullName("joint_tolerance") + ": must be in [0, 0.1) rad");
     p.get("model_path", model_path_);
-    p.get("load_model", load_path);
+    p.get("load_model", load_path_);
     p.rejectUnknown();
   } catch (const std::exception& e) {
     NODELET_FATAL("invalid parameter %s", e.what());
     throw;
   }
-  if (!load_path.empty()) {
+  if (!load_path_.empty()) {
     try {
-      tracker_.emplace(vision::BodyModel::load(load_path, localization));
-      NODELET_INFO("loaded the body model %s: %zu features", load_path.c_str(), tracker_->model().size());
+      tracker_.emplace(vision::BodyModel::load(load_path_, localization));
+      NODELET_INFO("loaded the body model %s: %zu features", load_path_.c_str(), tracker_->model().size());
     } catch (const std::exception& e) {
-      // The file stays as it is; the model is learnt again from this run's body acquisition.
-      NODELET_ERROR("%s; learning the body model from body acquisition", e.what());
+      // The file stays as it is, never overwritten by the model learnt again from this run's body acquisition.
+      if (model_path_ == load_path_) model_path_.clear();
+      NODELET_ERROR("%s; learning the body model from body acquisition%s", e.what(),
+                    model_path_.empty() ? " (not saved)" : (" into " + model_path_).c_str());
     }
   }
-  pairer_ = std::make_unique<vision::CommandFramePairer<Frame>>(
-      static_cast<std::int64_t>(stamp_tolerance * 1e9), joint_tolerance);
+  pairer_ = std::make_unique<vision::CommandFramePairer<Frame>>(static_cast<std::int64_t>(stamp_tolerance * 1e9), joint_tolerance);
   training_ = std::make_unique<KeyedJoin<std::int64_t, FramePtr, BodyObservationConstPtr>>(
       32, JoinRetention::kRelease, [this](std::int64_t, const auto& r) {
         const BodyObservation& body = *r.template get<1>();
-        std::vector<int> members(body.members.begin(), body.members.end());
         try {
-          learner_->add(r.template get<0>()->features, members);
+          learner_->add(r.template get<0>()->features, std::vector<int>(body.members.begin(), body.members.end()));
         } catch (const std::exception& e) {
           NODELET_ERROR_THROTTLE(1.0, "body %u not used for the body model: %s", body.id, e.what());
         }
       });
-
   tracked_pub_ = nh.advertise<BodyObservation>("body/tracked", 50);
   features_sub_ = nh.subscribe<FeatureFrame>("features", 10, [this](const FeatureFrameConstPtr& msg) {
     auto frame = std::make_shared<Frame>();
@@ -105,25 +104,28 @@ void BodyTrackerNodelet::onInit() {
     try {
       frame->features = fromMessage(*msg);
     } catch (const std::exception& e) {
-      NODELET_ERROR_THROTTLE(1.0, "bad FeatureFrame: %s", e.what());
+      NODELET_ERROR_THROTTLE(1.0, "%s: features refused: %s", getName().c_str(), e.what());
       return;
     }
     const auto stamp = static_cast<std::int64_t>(msg->header.stamp.toNSec());
+    const cv::Size size(static_cast<int>(msg->image_width), static_cast<int>(msg->image_height));
     std::lock_guard<std::mutex> lock(mutex_);
+    if (tracker_) dropModelIfFor(size);
+    if (size.width > 0 && size.height > 0) camera_size_ = size;
     if (!tracker_) training_->put<0>(stamp, frame);
     pairer_->addFrame(stamp, frame);
     track();
   });
-  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, [this](const StepResultConstPtr& msg) {
+  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, refusingBad<StepResult>(getName(), "arm/step", [this](const StepResultConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     pairer_->addStep(toStepInfo(*msg));
     track();
-  });
-  body_sub_ = nh.subscribe<BodyObservation>("body", 50, [this](const BodyObservationConstPtr& msg) {
+  }));
+  body_sub_ = nh.subscribe<BodyObservation>("body", 50, refusingBad<BodyObservation>(getName(), "body", [this](const BodyObservationConstPtr& msg) {
     if (!msg->found) return;
     std::lock_guard<std::mutex> lock(mutex_);
     if (!tracker_) training_->put<1>(static_cast<std::int64_t>(msg->header.stamp.toNSec()), msg);
-  });
+  }));
   status_sub_ = nh.subscribe<ExperimentStatus>("experiment/status", 1000, [this](const ExperimentStatusConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (m->phase == learn_phase_ && m->phase_done && !tracker_) buildModel();
@@ -139,6 +141,7 @@ void BodyTrackerNodelet::buildModel() {
     NODELET_INFO("[body_tracker] body model: %d features of one part, seen in %d of %d body observations; reference "
                  "(%.1f, %.1f) px in frame %d",
                  report.entries, report.aligned, report.frames, model.reference().x, model.reference().y, report.seed);
+    model.setImageSize(camera_size_);
     if (!model_path_.empty()) {
       try {
         const std::filesystem::path parent = std::filesystem::path(model_path_).parent_path();
@@ -154,6 +157,15 @@ void BodyTrackerNodelet::buildModel() {
     model_error_ = e.what();
     NODELET_ERROR("[body_tracker] %s; body/tracked reports every command as not found", e.what());
   }
+}
+
+void BodyTrackerNodelet::dropModelIfFor(const cv::Size& frames) {
+  const std::string why = tracker_->model().imageSizeMismatch(frames);
+  if (why.empty()) return;
+  NODELET_ERROR("body model %s: %s; not found until another is learnt", load_path_.empty() ? "of this run" : load_path_.c_str(), why.c_str());
+  if (model_path_ == load_path_) model_path_.clear();  // never overwrite the file of another camera
+  tracker_.reset();
+  model_error_ = why;
 }
 
 void BodyTrackerNodelet::track() {

@@ -6,15 +6,12 @@
 #include "collision_conversions.h"
 #include "collision_params.h"
 #include "feature_conversions.h"
+#include "input_checks.h"
 #include "jacobian_conversions.h"
 #include "learning_switches.h"
 #include "live_params.h"
 
-#include "visual_collision_learning/BodyObservation.h"
 #include "visual_collision_learning/CollisionLearnerLiveConfig.h"
-#include "visual_collision_learning/FeatureFrame.h"
-#include "visual_collision_learning/JacobianGrid.h"
-#include "visual_collision_learning/StepResult.h"
 #include "visual_collision_learning/collision/step_assembler.h"
 
 #include <nodelet/nodelet.h>
@@ -28,10 +25,7 @@
 namespace visual_collision_learning {
 class CollisionLearnerNodelet : public nodelet::Nodelet {
  public:
-  ~CollisionLearnerNodelet() override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    saveMemory();
-  }
+  ~CollisionLearnerNodelet() override { std::lock_guard<std::mutex> lock(mutex_); saveMemory(); }
 
  private:
   struct Frame {  // a FeatureFrame with its core conversion, made once
@@ -104,12 +98,18 @@ void CollisionLearnerNodelet::onInit() {
     learner_->setLiveConfig(config);
   });
   features_sub_ = nh.subscribe<FeatureFrame>("features", 20, [this](const FeatureFrameConstPtr& m) {
+    std::shared_ptr<Frame> frame;
+    try {
+      frame = std::make_shared<Frame>(Frame{m, fromMessage(*m)});
+    } catch (const std::exception& e) {
+      NODELET_ERROR_THROTTLE(1.0, "%s: features refused: %s", getName().c_str(), e.what());
+      return;
+    }
     std::lock_guard<std::mutex> lock(mutex_);
-    auto frame = std::make_shared<Frame>(Frame{m, fromMessage(*m)});
     assembler_->addFrame(static_cast<std::int64_t>(m->header.stamp.toNSec()), frame);
     process();
   });
-  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, [this](const StepResultConstPtr& m) {
+  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, refusingBad<StepResult>(getName(), "arm/step", [this](const StepResultConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (m->q_before.size() != 2 || m->q_after.size() != 2 || m->dq_commanded.size() != 2) {
       NODELET_ERROR_THROTTLE(1.0, "arm/step %u does not carry 2 joints: ignored", m->id);
@@ -117,21 +117,21 @@ void CollisionLearnerNodelet::onInit() {
     }
     assembler_->addStep(toStepInfo(*m));
     process();
-  });
-  body_sub_ = nh.subscribe<BodyObservation>(body_topic, 50, [this](const BodyObservationConstPtr& m) {
+  }));
+  body_sub_ = nh.subscribe<BodyObservation>(body_topic, 50, refusingBad<BodyObservation>(getName(), body_topic, [this](const BodyObservationConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     assembler_->addBody(toBodyReading(*m));
     process();
-  });
+  }));
   // For the emerged-feature filter, the arm's appearance: the clusters' members lie wherever the arm moved most.
-  if (body_topic != "body") cluster_sub_ = nh.subscribe<BodyObservation>("body", 50, [this](const BodyObservationConstPtr& m) {
+  if (body_topic != "body") cluster_sub_ = nh.subscribe<BodyObservation>("body", 50, refusingBad<BodyObservation>(getName(), "body", [this](const BodyObservationConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     assembler_->addClusterBody(toBodyReading(*m));
-  });
-  grid_sub_ = nh.subscribe<JacobianGrid>("jacobian_grid", 1, [this](const JacobianGridConstPtr& m) {
+  }));
+  grid_sub_ = nh.subscribe<JacobianGrid>("jacobian_grid", 1, refusingBad<JacobianGrid>(getName(), "jacobian_grid", [this](const JacobianGridConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     learner_->setJacobianGrid(std::make_shared<jacobian::JacobianGrid>(fromMessage(*m)));
-  });
+  }));
   NODELET_INFO("collision learner ready: %zu recogniser(s), memory of %zu feature(s), learning %s",
                config_.recognizers.size(), learner_->memory().size(), config_.learning ? "on" : "off");
 }

@@ -1,6 +1,7 @@
 // The only reader of ground_truth/: hands it and the observations as plain data to evaluation::RunEvaluator
 // (joins, metrics), publishes body verdicts, writes metrics.json when the driver is done.
 #include "evaluator_conversions.h"
+#include "input_checks.h"
 #include "jacobian_conversions.h"
 #include "param_reader.h"
 #include "reach_recorder.h"
@@ -37,12 +38,19 @@ namespace visual_collision_learning {
 class EvaluatorNodelet : public nodelet::Nodelet {
  private:
   void onInit() override;
-  /// Every callback of this nodelet runs with mutex_ held.
+  /// Every callback of this nodelet runs with mutex_ held. A message problemIfAny() refuses, or one that the
+  /// callback throws on, is dropped with a throttled error: one bad message costs its own metrics only.
   template <typename M, typename F>
   void subscribe(const std::string& topic, std::uint32_t queue, F f) {
-    subs_.push_back(getNodeHandle().subscribe<M>(topic, queue, [this, f](const boost::shared_ptr<const M>& m) {
+    subs_.push_back(getNodeHandle().subscribe<M>(topic, queue, [this, f, topic](const boost::shared_ptr<const M>& m) {
+      const std::string problem = problemIfAny(*m);
+      if (!problem.empty()) { NODELET_ERROR_THROTTLE(1.0, "%s: %s refused: %s", getName().c_str(), topic.c_str(), problem.c_str()); return; }
       std::lock_guard<std::mutex> lock(mutex_);
-      f(*m, m);
+      try {
+        f(*m, m);
+      } catch (const std::exception& e) {
+        NODELET_ERROR_THROTTLE(1.0, "%s: %s refused: %s", getName().c_str(), topic.c_str(), e.what());
+      }
     }));
   }
   void onStatus(const ExperimentStatus& status);

@@ -28,7 +28,11 @@ void toMessage(const vision::FeatureSet& features, FeatureFrame& msg) {
 vision::FeatureSet fromMessage(const FeatureFrame& msg) {
   vision::FeatureSet features;
   const std::size_t n = msg.keypoints.size();
-  if (msg.descriptor_size == 0 && n > 0) throw std::invalid_argument("FeatureFrame: descriptor_size is 0");
+  if (n > 0 && msg.descriptor_size != static_cast<std::uint32_t>(vision::kDescriptorSize)) {
+    // Another extractor's descriptors (ORB, SURF-64) would be matched against SIFT's models: not comparable.
+    throw std::invalid_argument("FeatureFrame: descriptor_size is " + std::to_string(msg.descriptor_size) +
+                                ", SIFT's is " + std::to_string(vision::kDescriptorSize));
+  }
   if (msg.descriptors.size() != n * msg.descriptor_size) {
     throw std::invalid_argument("FeatureFrame: " + std::to_string(msg.descriptors.size()) + " descriptor values for " +
                                 std::to_string(n) + " keypoints of width " + std::to_string(msg.descriptor_size));
@@ -36,7 +40,17 @@ vision::FeatureSet fromMessage(const FeatureFrame& msg) {
   features.keypoints.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Keypoint& m = msg.keypoints[i];
+    if (!(std::isfinite(m.x) && std::isfinite(m.y) && std::isfinite(m.size) && std::isfinite(m.angle) &&
+          std::isfinite(m.response))) {
+      throw std::invalid_argument("FeatureFrame: keypoint " + std::to_string(i) + " holds a non-finite value");
+    }
     features.keypoints[i] = vision::Keypoint{m.x, m.y, m.size, m.angle, m.response, m.octave};
+  }
+  for (std::size_t i = 0; i < msg.descriptors.size(); ++i) {
+    if (!std::isfinite(msg.descriptors[i])) {
+      throw std::invalid_argument("FeatureFrame: descriptor value " + std::to_string(i) + " (keypoint " +
+                                  std::to_string(i / msg.descriptor_size) + ") is not finite");
+    }
   }
   if (n > 0) {
     features.descriptors = cv::Mat(static_cast<int>(n), static_cast<int>(msg.descriptor_size), CV_32F);

@@ -19,7 +19,8 @@ namespace visual_collision_learning {
 
 /// FeatureFrame <-> vision::FeatureSet. The descriptors of the set share no memory with the message.
 void toMessage(const vision::FeatureSet& features, FeatureFrame& msg);
-/// Throws std::invalid_argument naming the inconsistency (descriptor count or width).
+/// Throws std::invalid_argument naming the inconsistency (descriptor count or width) or the first non-finite value
+/// (a keypoint's x, y, size, angle or response, a descriptor value).
 vision::FeatureSet fromMessage(const FeatureFrame& msg);
 
 /// Fills a BodyObservation (all but header and id) from a body result.

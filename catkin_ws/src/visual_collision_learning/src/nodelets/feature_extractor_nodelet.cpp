@@ -1,6 +1,8 @@
 // SIFT exactly once per frame: every later consumer (body detector, collision learner) reads `features`.
 // Several frames are SIFTed at once on a pool of workers; their features are published in the order the frames came.
 #include "feature_conversions.h"
+#include "input_checks.h"
+#include "latest_message.h"
 #include "param_reader.h"
 
 #include "visual_collision_learning/FeatureFrame.h"
@@ -8,6 +10,7 @@
 #include "visual_collision_learning/vision/sift_worker_pool.h"
 
 #include <cv_bridge/cv_bridge.h>
+#include <image_transport/camera_common.h>
 #include <image_transport/image_transport.h>
 #include <opencv2/imgproc.hpp>
 #include <nodelet/nodelet.h>
@@ -48,6 +51,7 @@ class FeatureExtractorNodelet : public nodelet::Nodelet {
   // Subscriptions
   std::unique_ptr<image_transport::ImageTransport> it_;
   image_transport::Subscriber image_sub_;
+  std::unique_ptr<LatestMessage<sensor_msgs::CameraInfo>> info_;  // the size an image must have
 
   // Publications
   ros::Publisher features_pub_;
@@ -102,10 +106,12 @@ void FeatureExtractorNodelet::onInit() {
   pool_ =
       std::make_unique<vision::SiftWorkerPool>(config, [this](vision::SiftResult&& r) { onFeatures(std::move(r)); });
   workers_ = static_cast<std::uint32_t>(pool_->workers());
+  info_ = std::make_unique<LatestMessage<sensor_msgs::CameraInfo>>(nh, image_transport::getCameraInfoTopic(nh.resolveName("stereo/left/image_raw")));
   it_ = std::make_unique<image_transport::ImageTransport>(nh);
   // Commands come in bursts, and a dropped frame breaks a before/after pair: nothing is dropped while the pool's
   // max_pending frames, the one in the callback (waiting for room) and this queue of 10 hold the burst.
-  image_sub_ = it_->subscribe("stereo/left/image_raw", 10, &FeatureExtractorNodelet::onImage, this,
+  // Resolved first: image_transport appends "/compressed" etc. after remapping, so a remapped camera topic would be lost.
+  image_sub_ = it_->subscribe(nh.resolveName("stereo/left/image_raw"), 10, &FeatureExtractorNodelet::onImage, this,
                               image_transport::TransportHints(transport, ros::TransportHints(), pnh));
   NODELET_INFO(
       "feature extractor ready: SIFT (contrast %.3f, %d layers, image_scale %.2f) on %u workers, at most %d "
@@ -116,6 +122,12 @@ void FeatureExtractorNodelet::onInit() {
 
 void FeatureExtractorNodelet::onImage(const sensor_msgs::ImageConstPtr& image) {
   const auto start = std::chrono::steady_clock::now();
+  const sensor_msgs::CameraInfoConstPtr info = info_->get();
+  const std::string problem = imageProblem(*image, info.get());
+  if (!problem.empty()) {
+    NODELET_ERROR_THROTTLE(1.0, "%s: %s refused: %s", getName().c_str(), image_sub_.getTopic().c_str(), problem.c_str());
+    return;
+  }
   cv_bridge::CvImageConstPtr cv;
   try {
     cv = cv_bridge::toCvShare(image);  // no copy for rgb8/bgr8/mono8

@@ -1,6 +1,7 @@
 // The paper's reaching with obstacle avoidance (Sec. 3.4, Figures 9-10) as the actionlib server `reach`: planning::reach
 // over the image grid, the learnt Jacobian grid and the tracked body, the blocked transitions it learns saved with the
 // models. Reads jacobian_grid, body/tracked, arm/step, collision_state and the left camera: a real arm's topics too.
+#include "input_checks.h"
 #include "jacobian_conversions.h"
 #include "latest_message.h"
 #include "planner_conversions.h"
@@ -70,7 +71,9 @@ void GridPlannerNodelet::onInit() {
     std::string message;
     planner_ = loadPlanner(params_, message);
     if (planner_) NODELET_INFO("%s", message.c_str());
-    else NODELET_ERROR("%s; the grid is made over the body positions seen instead", message.c_str());
+    if (!planner_ && params_.model_path == params_.load_model) params_.model_path.clear();  // never overwrite it
+    if (!planner_) NODELET_ERROR("%s; the grid is made over the body positions seen instead%s", message.c_str(),
+                                 params_.model_path.empty() ? ", not saved" : "");
   }
   arm_ = std::make_unique<RosReachArm>(nh, params_, stop_);
   live_params_ = params_;
@@ -81,19 +84,15 @@ void GridPlannerNodelet::onInit() {
   path_pub_ = pnh.advertise<ImagePath>("path", 1, true);
   markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   debug_pub_ = pnh.advertise<sensor_msgs::Image>("debug_image", 1);
-  grid_sub_ = nh.subscribe<JacobianGrid>("jacobian_grid", 1, [this](const JacobianGridConstPtr& m) {
-    try {
-      auto grid = std::make_shared<const jacobian::JacobianGrid>(fromMessage(*m));
-      std::lock_guard<std::mutex> lock(mutex_);
-      jacobians_ = grid;
-    } catch (const std::exception& e) {
-      NODELET_ERROR("jacobian_grid not used: %s", e.what());
-    }
-  });
-  seen_sub_ = nh.subscribe<BodyObservation>("body/tracked", 50, [this](const BodyObservationConstPtr& m) {
+  grid_sub_ = nh.subscribe<JacobianGrid>("jacobian_grid", 1, refusingBad<JacobianGrid>(getName(), "jacobian_grid", [this](const JacobianGridConstPtr& m) {
+    auto grid = std::make_shared<const jacobian::JacobianGrid>(fromMessage(*m));
+    std::lock_guard<std::mutex> lock(mutex_);
+    jacobians_ = grid;
+  }));
+  seen_sub_ = nh.subscribe<BodyObservation>("body/tracked", 50, refusingBad<BodyObservation>(getName(), "body/tracked", [this](const BodyObservationConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (m->found && seen_.size() < 1000000) seen_.emplace_back(m->position.x, m->position.y);
-  });
+  }));
   image_ = std::make_unique<LatestMessage<sensor_msgs::Image>>(nh, "stereo/left/image_raw");
   info_ = std::make_unique<LatestMessage<sensor_msgs::CameraInfo>>(nh, "stereo/left/camera_info");
   status_sub_ = nh.subscribe<ExperimentStatus>("experiment/status", 1000, [this](const ExperimentStatusConstPtr& m) {
@@ -133,9 +132,10 @@ void GridPlannerNodelet::execute(const ReachGoalConstPtr& goal) {
   const std::shared_ptr<const jacobian::JacobianGrid> jacobians = jacobians_;
   lock.unlock();
   std::lock_guard<std::mutex> use(use_mutex_);
-  planning::GridPlanner* plan = planner(result.reason);
-  if (!std::isfinite(target.x()) || !std::isfinite(target.y())) {
-    result.reason = "the target is not a finite pixel";
+  const std::string bad_goal = problemOf(*goal);  // a bad goal changes nothing: not even a grid is made for it
+  planning::GridPlanner* plan = bad_goal.empty() ? planner(result.reason) : nullptr;
+  if (!bad_goal.empty()) {
+    result.reason = bad_goal;
   } else if (!jacobians) {
     result.reason = "no jacobian_grid yet (is the JacobianEstimator running or a Jacobian model loaded?)";
   } else if (plan) {

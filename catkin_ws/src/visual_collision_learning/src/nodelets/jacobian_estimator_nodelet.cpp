@@ -3,6 +3,7 @@
 // fit of its samples. Optionally the grid keeps learning from every later command (Broyden). Reads only
 // `arm/step` and the body (`body/tracked` by default, `body_source`): it works on a real arm the same way.
 #include "body_tracking_conversions.h"
+#include "input_checks.h"
 #include "jacobian_conversions.h"
 #include "param_reader.h"
 
@@ -41,10 +42,7 @@ class JacobianEstimatorNodelet : public nodelet::Nodelet {
   void publishGrid(const ros::Publisher& pub, const jacobian::JacobianGrid& grid, const char* source);
   void save();
 
-  // Subscriptions
   ros::Subscriber step_sub_, body_sub_, info_sub_;
-
-  // Publications
   ros::Publisher grid_pub_, online_pub_, prediction_pub_, markers_pub_;
   ros::WallTimer save_timer_;
 
@@ -107,15 +105,12 @@ void JacobianEstimatorNodelet::onInit() {
     NODELET_FATAL("invalid parameter %s", e.what());
     throw;
   }
-  if (!load_path.empty()) {
-    try {
-      estimator_->load(load_path);
-      const jacobian::JacobianGrid& grid = estimator_->grid();
-      NODELET_INFO("loaded %s: %d of %d cells valid", load_path.c_str(), grid.validCellCount(), grid.spec().cellCount());
-    } catch (const std::exception& e) {
-      // Keep the file as it is (it may be repaired by hand) and learn from scratch.
-      NODELET_ERROR("%s; learning the grid from scratch", e.what());
-    }
+  try {  // a refused file is kept as it is (it may be repaired by hand), never overwritten (JacobianEstimator::load)
+    if (!load_path.empty()) estimator_->load(load_path);
+    const jacobian::JacobianGrid& grid = estimator_->grid();
+    if (!load_path.empty()) NODELET_INFO("loaded %s: %d of %d cells valid", load_path.c_str(), grid.validCellCount(), grid.spec().cellCount());
+  } catch (const std::exception& e) {
+    NODELET_ERROR("%s; learning the grid from scratch", e.what());
   }
 
   grid_pub_ = nh.advertise<JacobianGrid>("jacobian_grid", 1, true);
@@ -123,18 +118,19 @@ void JacobianEstimatorNodelet::onInit() {
   prediction_pub_ = pnh.advertise<JacobianPrediction>("predictions", 50);
   markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   // Intrinsics only to draw the arrows in rviz: camera calibration, not ground truth.
-  info_sub_ = nh.subscribe<sensor_msgs::CameraInfo>("stereo/left/camera_info", 1, [this](const sensor_msgs::CameraInfoConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    info_ = m;
-  });
-  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, [this](const StepResultConstPtr& m) {
+  info_sub_ = nh.subscribe<sensor_msgs::CameraInfo>("stereo/left/camera_info", 1, refusingBad<sensor_msgs::CameraInfo>(
+      getName(), "stereo/left/camera_info", [this](const sensor_msgs::CameraInfoConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        info_ = m;
+      }));
+  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, refusingBad<StepResult>(getName(), "arm/step", [this](const StepResultConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     join_.put<0>(m->id, m);
-  });
-  body_sub_ = nh.subscribe<BodyObservation>(body_topic, 50, [this](const BodyObservationConstPtr& m) {
+  }));
+  body_sub_ = nh.subscribe<BodyObservation>(body_topic, 50, refusingBad<BodyObservation>(getName(), body_topic, [this](const BodyObservationConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     join_.put<1>(m->id, m);
-  });
+  }));
   // Saving after every sample would rewrite the file a thousand times per sweep: once a second is plenty.
   save_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
     std::lock_guard<std::mutex> lock(mutex_);

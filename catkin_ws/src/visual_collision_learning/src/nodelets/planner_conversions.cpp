@@ -1,5 +1,6 @@
 #include "planner_conversions.h"
 
+#include "input_checks.h"
 #include "jacobian_conversions.h"
 
 #include "visual_collision_learning/MotorCommand.h"
@@ -89,6 +90,9 @@ PlannerParams readPlannerParams(ParamReader& p) {
 std::unique_ptr<planning::GridPlanner> loadPlanner(const PlannerParams& params, std::string& message) {
   try {
     const planning::PlannerModel model = planning::loadPlannerModel(params.load_model);
+    const std::string mismatch = planning::gridMismatch(model.grid, params.m1, params.m2,
+                                                        params.fixed_grid ? &*params.fixed_grid : nullptr);
+    if (!mismatch.empty()) throw planning::PlannerModelFileError(params.load_model, mismatch);
     auto planner = std::make_unique<planning::GridPlanner>(model.grid, params.value_iteration);
     for (const auto& [cell, action] : model.blocked) planner->block(cell, action);
     message = "loaded the planner model " + params.load_model + ": " + std::to_string(model.grid.m1) + " x " +
@@ -126,12 +130,13 @@ std::unique_ptr<planning::GridPlanner> makePlanner(const PlannerParams& params, 
 RosReachArm::RosReachArm(ros::NodeHandle& nh, const PlannerParams& params, const std::atomic<bool>& stop)
     : params_(params), steps_(stop), bodies_(stop), collisions_(stop) {
   command_pub_ = nh.advertise<MotorCommand>("arm/command", 10);
-  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, [this](const StepResultConstPtr& m) {
+  // A bad step or body is refused as if it never came: the goal waiting for it times out.
+  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, refusingBad<StepResult>("reach", "arm/step", [this](const StepResultConstPtr& m) {
     if (m->id > highest_answered_) highest_answered_ = m->id;
     steps_.put(m->id, m);
-  });
-  body_sub_ = nh.subscribe<BodyObservation>("body/tracked", 50,
-                                            [this](const BodyObservationConstPtr& m) { bodies_.put(m->id, m); });
+  }));
+  body_sub_ = nh.subscribe<BodyObservation>("body/tracked", 50, refusingBad<BodyObservation>(
+      "reach", "body/tracked", [this](const BodyObservationConstPtr& m) { bodies_.put(m->id, m); }));
   collision_sub_ = nh.subscribe<CollisionState>("collision_state", 50,
                                                 [this](const CollisionStateConstPtr& m) { collisions_.put(m->id, m); });
 }
@@ -218,6 +223,8 @@ ImagePathPtr toPathMessage(const std::vector<Eigen::Vector2d>& path, const Eigen
 
 sensor_msgs::ImageConstPtr toDebugImage(const sensor_msgs::Image& image, const planning::GridPlanner& planner,
                                         const planning::ReachDrawing& drawing, std::string& why) {
+  why = imageProblem(image, nullptr);  // cv_bridge trusts width, height and step: a short buffer would be overread
+  if (!why.empty()) return nullptr;
   try {
     const cv_bridge::CvImageConstPtr rgb = cv_bridge::toCvCopy(image, sensor_msgs::image_encodings::RGB8);
     return cv_bridge::CvImage(image.header, sensor_msgs::image_encodings::RGB8, planning::drawReach(rgb->image, planner, drawing))

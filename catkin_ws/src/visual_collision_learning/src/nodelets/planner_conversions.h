@@ -48,8 +48,9 @@ std::unique_ptr<LiveParams<GridPlannerLiveConfig>> livePlannerParams(const ros::
 /// naming the parameter.
 PlannerParams readPlannerParams(ParamReader& p);
 
-/// The planner of a saved model (params.load_model) with its blocked transitions; nullptr when it cannot be read.
-/// `message` says what was loaded, or why not.
+/// The planner of a saved model (params.load_model) with its blocked transitions; nullptr when it cannot be read or
+/// is for another grid (planning::gridMismatch with params.m1, m2 and fixed_grid). `message` says what was loaded,
+/// or why not.
 std::unique_ptr<planning::GridPlanner> loadPlanner(const PlannerParams& params, std::string& message);
 
 /// Its grid and blocked transitions to `path` (planning::savePlannerModel), making the folder first.

@@ -36,11 +36,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
   void publishGroundTruth(const ros::Time& stamp, std::uint32_t id, const sim::StepOutcome* outcome);
   void publishMarkers(const ros::Time& stamp);
 
-  // Subscriptions
   ros::Subscriber command_sub_;
   ros::ServiceServer set_obstacles_srv_;
-
-  // Publications
   ros::Publisher left_image_pub_, right_image_pub_, left_info_pub_, right_info_pub_, depth_pub_;
   ros::Publisher joint_state_pub_, step_pub_, labels_pub_, truth_pub_, markers_pub_, address_pub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
@@ -187,7 +184,10 @@ bool SimulatorNodelet::onSetObstacles(SetObstacles::Request& request, SetObstacl
     if (boxes.back().name.empty()) boxes.back().name = "obstacle" + std::to_string(i);
   }
   response.success = sim_->setObstacles(boxes, &response.message);
-  if (!response.success) NODELET_WARN("sim/set_obstacles refused: %s", response.message.c_str());
+  if (!response.success) {  // nothing changed: no new frame either (a frame without a command would pair with none)
+    NODELET_WARN_THROTTLE(1.0, "%s: sim/set_obstacles refused: %s", getName().c_str(), response.message.c_str());
+    return true;
+  }
   const ros::Time stamp = ros::Time::now();
   publishFrame(stamp);
   publishMarkers(stamp);

@@ -4,6 +4,8 @@
 #include "visual_collision_learning/common/text_model_file.h"
 #include "visual_collision_learning/planning/config_error.h"
 
+#include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace visual_collision_learning {
@@ -17,6 +19,25 @@ const char kHeaderComment[] =
 const char* const kActionNames[kActionCount] = {"up", "down", "left", "right"};
 
 }  // namespace
+
+std::string gridMismatch(const ImageGrid& file, int m1, int m2, const ImageGrid* fixed) {
+  auto text = [](const ImageGrid& g) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%d x %d cells over x [%.6g, %.6g], y [%.6g, %.6g] px", g.m1, g.m2, g.x_min,
+                  g.x_max, g.y_min, g.y_max);
+    return std::string(buf);
+  };
+  const double tolerance = 1e-9;
+  if (fixed != nullptr) {
+    const bool same = file.m1 == fixed->m1 && file.m2 == fixed->m2 && std::abs(file.x_min - fixed->x_min) <= tolerance &&
+                      std::abs(file.x_max - fixed->x_max) <= tolerance && std::abs(file.y_min - fixed->y_min) <= tolerance &&
+                      std::abs(file.y_max - fixed->y_max) <= tolerance;
+    return same ? "" : "for another grid: its grid is " + text(file) + ", the configured one " + text(*fixed);
+  }
+  if (file.m1 == m1 && file.m2 == m2) return "";
+  return "for another grid: its grid is " + text(file) + ", the configured one has " + std::to_string(m1) + " x " +
+         std::to_string(m2) + " cells";
+}
 
 void savePlannerModel(const PlannerModel& model, const std::string& path) {
   const ImageGrid& g = model.grid;

@@ -17,7 +17,7 @@ namespace vision {
 namespace {
 
 constexpr char kBodyModelFormat[] = "vcl_body_model";
-constexpr long long kBodyModelFormatVersion = 1;
+constexpr long long kBodyModelFormatVersion = 2;  // 2: the image size
 constexpr char kHeaderComment[] =
     "# visual_collision_learning body model: the features of one rigid part of the arm, in the part's own frame\n"
     "# (the image coordinates of the training frame it was built around), and its reference point.";
@@ -231,6 +231,21 @@ void BodyModel::setParams(const BodyLocalizationParams& params) {
   params_ = params;
 }
 
+void BodyModel::setImageSize(const cv::Size& size) {
+  const auto side = [](int v) { return v >= 0 && v <= 100000; };
+  if (!side(size.width) || !side(size.height) || ((size.width == 0) != (size.height == 0))) {
+    throw std::invalid_argument("image size " + std::to_string(size.width) + "x" + std::to_string(size.height) +
+                                " is out of range (0x0 when not known, else each side in [1, 100000] px)");
+  }
+  image_size_ = size;
+}
+
+std::string BodyModel::imageSizeMismatch(const cv::Size& frame) const {
+  if (image_size_.area() == 0 || frame.area() == 0 || image_size_ == frame) return "";
+  return "for another camera: learnt on " + std::to_string(image_size_.width) + "x" + std::to_string(image_size_.height) +
+         " images, these are " + std::to_string(frame.width) + "x" + std::to_string(frame.height);
+}
+
 BodyLocalization BodyModel::localize(const FeatureSet& frame) const {
   BodyLocalization out;
   const PartFit fit = fitPart(entries_, descriptors_, reference_, frame, params_);
@@ -258,6 +273,7 @@ void BodyModel::save(const std::string& path) const {
   out += kBodyModelFormat;
   out += "\nversion: " + std::to_string(kBodyModelFormatVersion);
   out += "\ndescriptor_size: " + std::to_string(kDescriptorSize);
+  out += "\nimage_size: [" + std::to_string(image_size_.width) + ", " + std::to_string(image_size_.height) + "]";
   out += "\nreference: [";
   appendNumber(out, reference_.x);
   out += ", ";
@@ -308,6 +324,20 @@ BodyModel BodyModel::load(const std::string& path, const BodyLocalizationParams&
   const long long width = keyInteger("descriptor_size: ");
   if (width != kDescriptorSize) {
     throw BodyModelFileError(path, "descriptor size " + std::to_string(width) + ", expected " + std::to_string(kDescriptorSize));
+  }
+  cv::Size image_size;
+  {
+    TextLineReader r = keyLine("image_size: [");
+    image_size.width = r.number<int>();
+    r.expect(", ");
+    image_size.height = r.number<int>();
+    try {
+      BodyModel().setImageSize(image_size);  // the range, before the checksum: as the other values of the header
+    } catch (const std::invalid_argument& e) {
+      r.fail(e.what());
+    }
+    r.expect("]");
+    r.end();
   }
   cv::Point2d reference;
   {
@@ -367,7 +397,9 @@ BodyModel BodyModel::load(const std::string& path, const BodyLocalizationParams&
     throw BodyModelFileError(path, "wrong count: more entry lines than count = " + std::to_string(count));
   }
   lines.takeChecksumLine();
-  return BodyModel(std::move(entries), reference, typical, params);
+  BodyModel model(std::move(entries), reference, typical, params);
+  model.setImageSize(image_size);
+  return model;
 }
 
 }  // namespace vision

@@ -9,8 +9,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace jac = visual_collision_learning::jacobian;
@@ -299,7 +301,6 @@ TEST_F(JacobianEstimatorFile, SaveWritesTheGridIntoANewFolderAndLoadGivesItBack)
   ASSERT_TRUE(fs::exists(c.model_path));
 
   jac::JacobianEstimatorConfig other = smallConfig();
-  other.grid.n1 = 5;  // the file's spec wins
   other.online_enabled = true;
   jac::JacobianEstimator loaded(other);
   loaded.load(c.model_path);
@@ -327,6 +328,46 @@ TEST_F(JacobianEstimatorFile, FileThatFailsToLoadIsNeverOverwritten) {
   e.save();
   EXPECT_FALSE(e.dirty());
   EXPECT_EQ(readAll(path), before);
+}
+
+TEST_F(JacobianEstimatorFile, AGridForAnotherArmOrGridIsRefusedKeptAndNeverOverwritten) {
+  jac::JacobianEstimatorConfig c = smallConfig();
+  c.model_path = (dir_ / "jacobian.yml").string();
+  jac::JacobianEstimator learnt(c);
+  fillNode(learnt, 1, 1);
+  learnt.save();
+  const std::string before = readAll(c.model_path);
+
+  std::vector<std::pair<std::string, std::function<void(jac::JacobianGridSpec&)>>> others = {
+      {"other n1", [](jac::JacobianGridSpec& s) { s.n1 = 4; }},
+      {"other n2", [](jac::JacobianGridSpec& s) { s.n2 = 5; }},
+      {"other q_min", [](jac::JacobianGridSpec& s) { s.q_min[1] = -0.5; }},
+      {"other q_max", [](jac::JacobianGridSpec& s) { s.q_max[0] = 2.5; }}};
+  for (const auto& [name, change] : others) {
+    SCOPED_TRACE(name);
+    jac::JacobianEstimatorConfig other = c;
+    change(other.grid);
+    jac::JacobianEstimator e(other);
+    fillNode(e, 0, 0);  // something learnt already (where the node at q = 0 lies), which a refused file must not replace
+    const int valid_before = e.grid().validCellCount();
+    try {
+      e.load(c.model_path);
+      ADD_FAILURE() << "loaded a grid for another arm";
+    } catch (const jac::JacobianGridFileError& error) {
+      EXPECT_EQ(error.path(), c.model_path);
+      EXPECT_NE(std::string(error.what()).find("for another arm or grid: its grid is 3 x 3 over q1 [0, 2]"),
+                std::string::npos) << error.what();
+    }
+    EXPECT_EQ(e.grid().spec().n1, other.grid.n1);
+    EXPECT_EQ(e.grid().validCellCount(), valid_before) << "the grid stays as it was";
+    EXPECT_TRUE(e.modelPath().empty()) << "saving to the refused file is switched off";
+    e.save();
+    EXPECT_EQ(readAll(c.model_path), before);
+  }
+  EXPECT_EQ(jac::specMismatch(c.grid, c.grid), "");
+  jac::JacobianGridSpec rounded = c.grid;
+  rounded.q_max[1] += 1e-12;  // what a text round trip may cost at most
+  EXPECT_EQ(jac::specMismatch(rounded, c.grid), "");
 }
 
 TEST_F(JacobianEstimatorFile, LoadingAnotherFileKeepsTheModelPath) {

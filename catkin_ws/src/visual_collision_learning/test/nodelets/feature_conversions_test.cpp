@@ -45,6 +45,22 @@ TEST(FeatureConversions, InconsistentMessageIsRefusedWithAReason) {
   }
 }
 
+TEST(FeatureConversions, AnotherDescriptorWidthIsRefused) {
+  vcl::FeatureFrame msg;
+  msg.keypoints.resize(2);
+  msg.descriptor_size = 64;  // SURF's, say: consistent with itself, not comparable with SIFT's models
+  msg.descriptors.resize(128);
+  try {
+    vcl::fromMessage(msg);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("descriptor_size is 64, SIFT's is 128"), std::string::npos) << e.what();
+  }
+  msg.keypoints.clear();  // an empty frame has no descriptors to compare
+  msg.descriptors.clear();
+  EXPECT_NO_THROW(vcl::fromMessage(msg));
+}
+
 TEST(FeatureConversions, BodyResultToMessage) {
   vcl::vision::BodyResult body;
   body.found = true;

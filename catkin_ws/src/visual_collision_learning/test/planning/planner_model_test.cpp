@@ -93,6 +93,32 @@ TEST(PlannerModel, CorruptFilesAreRefusedWithWhatIsWrong) {
   expectLoadFails(tempPath("missing.yml"), "cannot open");
 }
 
+TEST(PlannerModel, AnotherVersionIsRefusedNamingTheFile) {
+  const std::string path = tempPath("version.yml");
+  planning::savePlannerModel(sample(), path);
+  std::string s = readAll(path);
+  s.replace(s.find("version: 1\n"), 11, "version: 2\n");
+  writeAll(path, s);
+  expectLoadFails(path, "unsupported format version 2 (this build reads version 1)");
+  EXPECT_EQ(readAll(path), s) << "the loader changed the file";
+  std::remove(path.c_str());
+}
+
+TEST(PlannerModel, AGridOfOtherCellsOrAnotherFixedExtentIsForAnotherGrid) {
+  const planning::ImageGrid g = sample().grid;  // 10 x 8 over x [141.3, 389.1], y [77.8, 266.6]
+  EXPECT_EQ(planning::gridMismatch(g, 10, 8, nullptr), "");
+  EXPECT_EQ(planning::gridMismatch(g, 10, 10, nullptr),
+            "for another grid: its grid is 10 x 8 cells over x [141.3, 389.1], y [77.8, 266.6] px, the configured one "
+            "has 10 x 10 cells");
+  planning::ImageGrid fixed = g;
+  EXPECT_EQ(planning::gridMismatch(g, 3, 3, &fixed), "") << "a fixed grid is compared whole, m1 and m2 with it";
+  fixed.x_max += 1e-12;
+  EXPECT_EQ(planning::gridMismatch(g, 10, 8, &fixed), "");
+  fixed.y_min = 0.0;
+  EXPECT_NE(planning::gridMismatch(g, 10, 8, &fixed).find("the configured one 10 x 8 cells over x [141.3, 389.1], y [0,"),
+            std::string::npos) << planning::gridMismatch(g, 10, 8, &fixed);
+}
+
 TEST(PlannerModel, ASaveThatCannotBeWrittenNamesTheFileAndLeavesTheOldOne) {
   const std::string path = tempPath("kept.yml");
   planning::savePlannerModel(sample(), path);

@@ -548,12 +548,14 @@ TEST_F(BodyModelLocalize, ConfidenceIsInliersOverTypicalInliersClippedToOne) {
 
 namespace {
 
-/// Kills this process with SIGALRM after ms milliseconds, so that a statement that hangs fails its death test.
+/// Kills this process with SIGVTALRM after ms milliseconds of its own CPU time (a busy machine does not count), so
+/// that a statement that hangs fails its death test. make sanitize runs slower and scales ms by VCL_TIME_SCALE.
 void killAfterMs(int ms) {
+  if (const char* scale = std::getenv("VCL_TIME_SCALE")) ms = static_cast<int>(ms * std::max(1.0, std::atof(scale)));
   itimerval timer{};
   timer.it_value.tv_sec = ms / 1000;
   timer.it_value.tv_usec = (ms % 1000) * 1000;
-  setitimer(ITIMER_REAL, &timer, nullptr);
+  setitimer(ITIMER_VIRTUAL, &timer, nullptr);
 }
 
 }  // namespace
@@ -839,10 +841,33 @@ TEST_F(BodyModelFile, AnotherFormatOrVersionIsRefused) {
   const std::string whole = support::readAll(path_);
   expectRefused(support::replaceOnce(whole, "format: vcl_body_model", "format: vcl_jacobian_grid"),
                 "wrong format 'vcl_jacobian_grid', expected 'vcl_body_model'");
-  expectRefused(support::replaceOnce(whole, "version: 1\n", "version: 2\n"), "unsupported format version 2");
+  expectRefused(support::replaceOnce(whole, "version: 2\n", "version: 3\n"), "unsupported format version 3");
+  expectRefused(support::replaceOnce(whole, "version: 2\n", "version: 1\n"),
+                "unsupported format version 1 (this build reads version 2)");
   expectRefused(support::replaceOnce(whole, "descriptor_size: 128", "descriptor_size: 64"),
                 "descriptor size 64, expected 128");
   expectRefused("hello: world\n", "not a body model file");
+}
+
+TEST_F(BodyModelFile, TheImageSizeRoundTripsAndTellsAnotherCamera) {
+  vision::BodyModel model = awkwardModel();
+  EXPECT_EQ(model.imageSize(), cv::Size(0, 0));
+  EXPECT_EQ(model.imageSizeMismatch(cv::Size(640, 480)), "") << "not known: nothing to compare";
+  model.setImageSize(cv::Size(640, 480));
+  model.save(path_);
+  const vision::BodyModel loaded = vision::BodyModel::load(path_);
+  EXPECT_EQ(loaded.imageSize(), cv::Size(640, 480));
+  EXPECT_EQ(loaded.imageSizeMismatch(cv::Size(640, 480)), "");
+  EXPECT_EQ(loaded.imageSizeMismatch(cv::Size(0, 0)), "");
+  EXPECT_EQ(loaded.imageSizeMismatch(cv::Size(320, 240)), "for another camera: learnt on 640x480 images, these are 320x240");
+  EXPECT_THROW(model.setImageSize(cv::Size(-1, 480)), std::invalid_argument);
+  EXPECT_THROW(model.setImageSize(cv::Size(640, 0)), std::invalid_argument);
+  EXPECT_THROW(model.setImageSize(cv::Size(200000, 480)), std::invalid_argument);
+  EXPECT_EQ(model.imageSize(), cv::Size(640, 480)) << "a refused size changes nothing";
+  const std::string whole = support::readAll(path_);
+  EXPECT_NE(whole.find("\nimage_size: [640, 480]\n"), std::string::npos);
+  expectRefused(support::replaceOnce(whole, "image_size: [640, 480]", "image_size: [640, 0]"), "image size 640x0 is out of range");
+  expectRefused(support::replaceOnce(whole, "image_size: [640, 480]", "image_size: [640 480]"), "expected ', '");
 }
 
 TEST_F(BodyModelFile, OutOfRangeValuesAreRefused) {

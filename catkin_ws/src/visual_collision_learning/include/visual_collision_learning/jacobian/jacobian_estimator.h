@@ -83,15 +83,21 @@ inline constexpr double kArrowStepRad[2] = {0.0873, 0.1745};
 /// prediction J(q) dq of both grids is recorded, so that it never saw the sample it is graded on.
 /// The online copy starts from the batch grid once that has a valid cell (at load()), and restarts from it whenever
 /// a cell is re-estimated while every cell is valid. Not thread-safe: the caller locks.
+/// Why a grid of spec `file` cannot stand for the `configured` one ("for another arm or grid: ..." with both
+/// specs), or "" when they agree (n1, n2 equal; q_min, q_max within 1e-9 rad).
+std::string specMismatch(const JacobianGridSpec& file, const JacobianGridSpec& configured);
+
 class JacobianEstimator {
  public:
   /// An empty grid (every cell invalid). @throws ConfigError when the config is out of range.
   explicit JacobianEstimator(const JacobianEstimatorConfig& config);
 
-  /// Replaces the grid with a saved one (its own spec), forgetting the samples and first-seen pixels; the online
-  /// copy (if enabled) starts from it when it has a valid cell.
-  /// @throws JacobianGridFileError when the file cannot be loaded: the grid stays empty, and if `path` is the
-  /// model path saving is switched off, so that the file (which may be repaired by hand) is never overwritten.
+  /// Replaces the grid with a saved one, forgetting the samples and first-seen pixels; the online copy (if enabled)
+  /// starts from it when it has a valid cell.
+  /// @throws JacobianGridFileError when the file cannot be loaded, or when it is for another arm or grid (its n1,
+  /// n2, q_min or q_max differ from the configured grid's, specMismatch): the grid stays as it was, and if `path`
+  /// is the model path saving is switched off, so that the file (which may be repaired by hand) is never
+  /// overwritten.
   void load(const std::string& path);
 
   /// Learns from one command (see the class comment).

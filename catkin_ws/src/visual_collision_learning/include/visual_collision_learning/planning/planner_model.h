@@ -14,7 +14,12 @@ namespace planning {
 class PlannerModelFileError : public std::runtime_error {
  public:
   PlannerModelFileError(const std::string& path, const std::string& problem)
-      : std::runtime_error("planner model file '" + path + "': " + problem) {}
+      : std::runtime_error("planner model file '" + path + "': " + problem), path_(path) {}
+  /// The file that was refused.
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
 };
 
 constexpr const char* kPlannerModelFormat = "vcl_planner_model";
@@ -41,6 +46,10 @@ struct PlannerModel {
 /// to "<path>.tmp.<pid>", then renamed over path: a crash leaves the old file or the new one.
 /// @throws std::runtime_error naming the file when it cannot be written.
 void savePlannerModel(const PlannerModel& model, const std::string& path);
+
+/// Why a model whose grid is `file` cannot serve a planner configured for m1 x m2 cells and, when `fixed` is given,
+/// for that very grid (extent within 1e-9 px): "for another grid: ..." naming both, or "" when it fits.
+std::string gridMismatch(const ImageGrid& file, int m1, int m2, const ImageGrid* fixed);
 
 /// Reads a file written by savePlannerModel(), read-only. @throws PlannerModelFileError when it is missing, not
 /// this format or version, truncated, malformed, out of range (the grid, a cell, an action, a transition off the

@@ -83,12 +83,19 @@ class BodyModel {
   const BodyLocalizationParams& params() const { return params_; }
   /// Applies new localization parameters (the file keeps the model, the config keeps how it is used).
   void setParams(const BodyLocalizationParams& params);
+  /// The size of the images the model was learnt on (its positions are their pixels); 0 x 0 when not known.
+  const cv::Size& imageSize() const { return image_size_; }
+  /// @throws std::invalid_argument for a negative or huge (> 100000 px) side, or only one side 0.
+  void setImageSize(const cv::Size& size);
+  /// Why the model cannot find its part in frames of `frame` size ("for another camera: learnt on WxH images,
+  /// these are wxh"), or "" when the sizes agree or either is not known (0 x 0).
+  std::string imageSizeMismatch(const cv::Size& frame) const;
 
   /// Never throws for bad data: an empty model, a malformed or empty frame, or too few agreeing votes give
   /// found = false with a reason. Const and thread-safe.
   BodyLocalization localize(const FeatureSet& frame) const;
 
-  /// Text file (format vcl_body_model, version 1) ending in a checksum line, written atomically.
+  /// Text file (format vcl_body_model, version 2: with the image size) ending in a checksum line, written atomically.
   /// @throws std::runtime_error naming `path` when it cannot be written.
   void save(const std::string& path) const;
   /// @throws BodyModelFileError when the file is missing, truncated, of another format or version, corrupt, or
@@ -101,6 +108,7 @@ class BodyModel {
   cv::Point2d reference_;
   double typical_inliers_ = 1;
   BodyLocalizationParams params_;
+  cv::Size image_size_{0, 0};
 };
 
 /// The entries' descriptors as a size() x kDescriptorSize CV_32F matrix, row i = entries[i].descriptor.

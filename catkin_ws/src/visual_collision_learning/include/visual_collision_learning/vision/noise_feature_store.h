@@ -44,7 +44,7 @@ struct NoiseStoreLimits {
 /// circles of the paper's Fig. 2 (§3.3): later, features that emerge at a collision are compared with
 /// these and discarded as noise when close to one.
 ///
-/// File format (little-endian), version 1:
+/// File format (little-endian), version 2 (1 had a wrong FNV offset basis and is refused):
 ///   "VCLNOISE" (8 bytes), uint32 version, uint32 descriptor size (128), uint64 count,
 ///   count records of {float x, y, size, angle, response; int32 octave; float descriptor[128]},
 ///   uint64 FNV-1a checksum of all preceding bytes.
