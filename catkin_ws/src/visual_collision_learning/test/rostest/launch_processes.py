@@ -6,6 +6,11 @@ import signal
 import socket
 import subprocess
 
+# make sanitize runs the package 2-3x slower and sets VCL_TIME_SCALE: the tests' own waits scale by it (1 otherwise).
+TIME_SCALE = float(os.environ.get('VCL_TIME_SCALE', '1'))
+if not TIME_SCALE >= 1.0:
+    raise ValueError('VCL_TIME_SCALE must be a number >= 1, not %r' % os.environ.get('VCL_TIME_SCALE'))
+
 
 def free_port():
     with socket.socket() as s:

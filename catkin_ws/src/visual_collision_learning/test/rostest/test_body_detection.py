@@ -11,8 +11,9 @@ import rostest
 
 from visual_collision_learning.msg import (BodyObservation, BodyVerdict, ExperimentStatus, FeatureFrame, MotorCommand,
                                           StepResult)
+from launch_processes import TIME_SCALE
 
-TIMEOUT = 30.0
+TIMEOUT = 30.0 * TIME_SCALE
 
 
 class BodyDetectionTest(unittest.TestCase):

@@ -11,10 +11,11 @@ import rostest
 from sensor_msgs.msg import Image
 
 from visual_collision_learning.msg import BodyObservation, ExperimentStatus, JacobianGrid
+from launch_processes import TIME_SCALE
 
 # Wall time on 2 cores: ~20 s to the end of body_acquisition (20 poses), ~32 s for the sweep; time-limit 150 s.
-ACQUISITION_TIMEOUT = 60.0   # [s] from the test's start to the end of body_acquisition
-SWEEP_TIMEOUT = 80.0         # [s] from there to experiment_done (3 x 3 sweep, 2 held-out, 2 sequential)
+ACQUISITION_TIMEOUT = 60.0 * TIME_SCALE  # [s] from the test's start to the end of body_acquisition
+SWEEP_TIMEOUT = 80.0 * TIME_SCALE  # [s] from there to experiment_done (3 x 3 sweep, 2 held-out, 2 sequential)
 LINK_LABELS = (1, 2)         # ground_truth/labels: 0 background, 1 link 1, 2 link 2, 10+i obstacle i
 MAX_NOT_FOUND_SHARE = 0.05
 MIN_CHECKED = 40

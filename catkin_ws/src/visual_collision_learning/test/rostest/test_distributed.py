@@ -15,11 +15,11 @@ import xmlrpc.client
 import rospkg
 import rostest
 
-from launch_processes import free_port, small_config, start, stop, tail
+from launch_processes import TIME_SCALE, free_port, small_config, start, stop, tail
 
 PKG = 'visual_collision_learning'
 POSES = 12
-RUN_TIMEOUT = 180.0  # [s] the first phase, 12 probes (~30 s on an idle machine)
+RUN_TIMEOUT = 180.0 * TIME_SCALE  # [s] the first phase, 12 probes (~30 s on an idle machine)
 NODELETS = ['simulator', 'feature_extractor', 'body_detector', 'body_tracker', 'jacobian_estimator',
             'collision_learner', 'planner', 'evaluator', 'experiment_driver']
 

@@ -13,10 +13,11 @@ from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import Image
 
 from visual_collision_learning.msg import FeatureFrame
+from launch_processes import TIME_SCALE
 
 MANAGER = '/vcl_manager'
 FRAMES = 12
-TIMEOUT = 60.0
+TIMEOUT = 60.0 * TIME_SCALE
 WIDTH, HEIGHT = 640, 480
 
 

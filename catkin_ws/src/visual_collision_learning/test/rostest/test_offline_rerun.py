@@ -16,11 +16,11 @@ import unittest
 import rospkg
 import rostest
 
-from launch_processes import free_port, run_launch, small_config, start, stop, tail
+from launch_processes import TIME_SCALE, free_port, run_launch, small_config, start, stop, tail
 
 PKG = 'visual_collision_learning'
-RUN_TIMEOUT = 180.0      # [s] the short live run (~45 s on an idle 2-core machine)
-OFFLINE_TIMEOUT = 180.0  # [s] its re-run (~50 s)
+RUN_TIMEOUT = 180.0 * TIME_SCALE  # [s] the short live run (~45 s on an idle 2-core machine)
+OFFLINE_TIMEOUT = 180.0 * TIME_SCALE  # [s] its re-run (~50 s)
 INTERRUPT_WITHIN = 5.0   # [s] Ctrl-C to the end of roslaunch (issue: "within 5 s")
 
 

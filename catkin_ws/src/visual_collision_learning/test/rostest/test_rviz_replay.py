@@ -28,14 +28,14 @@ import rostest
 import yaml
 from PIL import Image
 
-from launch_processes import run_launch, small_config, start, stop, tail
+from launch_processes import TIME_SCALE, run_launch, small_config, start, stop, tail
 
 PKG = 'visual_collision_learning'
 POSES = 10                 # body_acquisition probes of the short run (~15 s; the full config has 116)
-RECORD_TIMEOUT = 100.0     # [s] the short run, start to end of its launch
-SUBSCRIBE_TIMEOUT = 60.0   # [s] rviz up and subscribed to every display topic
+RECORD_TIMEOUT = 100.0 * TIME_SCALE  # [s] the short run, start to end of its launch
+SUBSCRIBE_TIMEOUT = 60.0 * TIME_SCALE  # [s] rviz up and subscribed to every display topic
 PLAY_SECONDS = 20.0        # [s] a longer bag is played faster
-PLAY_TIMEOUT = 60.0        # [s] rosbag play through the bag
+PLAY_TIMEOUT = 60.0 * TIME_SCALE  # [s] rosbag play through the bag
 SCREEN = (1280, 1024)
 VIEW_BACKGROUND = (48, 48, 48)   # vcl.rviz Global Options/Background Color: finds the 3D view in the screenshot
 MIN_IMAGE_STDDEV = 10.0          # grey levels: an image panel showing a picture, not a flat one

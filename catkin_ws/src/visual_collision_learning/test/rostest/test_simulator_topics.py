@@ -13,8 +13,9 @@ from visualization_msgs.msg import MarkerArray
 
 from visual_collision_learning.msg import GroundTruthState, MotorCommand, Obstacle, StepResult
 from visual_collision_learning.srv import SetObstacles
+from launch_processes import TIME_SCALE
 
-TIMEOUT = 20.0
+TIMEOUT = 20.0 * TIME_SCALE
 TOPICS = {
     'stereo/left/image_raw': Image,
     'stereo/right/image_raw': Image,

@@ -51,7 +51,11 @@ class SceneMemory {
     std::vector<Entry> entries;
     std::size_t next = 0;  ///< the slot the next entry replaces once full
   };
-  std::int64_t key(long cx, long cy) const { return (static_cast<std::int64_t>(cx) << 32) ^ (cy & 0xffffffffL); }
+  // Unsigned: cells left of or above the origin have negative cx, cy, and shifting a negative value is UB.
+  std::int64_t key(long cx, long cy) const {
+    const auto x = static_cast<std::uint64_t>(cx), y = static_cast<std::uint64_t>(cy);
+    return static_cast<std::int64_t>((x << 32) ^ (y & 0xffffffffULL));
+  }
 
   SceneMemoryConfig config_;
   std::unordered_map<std::int64_t, Place> places_;
