@@ -25,7 +25,7 @@ void runPhases(std::vector<PlannedPhase>& phases, PhaseContext& context) {
   for (std::size_t k = 0; k < phases.size(); ++k) {
     const PhaseInfo& info = findPhase(phases[k].name);
     context.progress.info("phase " + std::to_string(k + 1) + "/" + std::to_string(phases.size()) + ": " + info.name +
-                          " — " + info.summary);
+                          " - " + info.summary);
     const auto start = std::chrono::steady_clock::now();
     try {
       phases[k].phase->run(context);

@@ -139,7 +139,7 @@ void ExperimentDriverNodelet::onInit() {
   }
   arm_ = std::make_unique<RosArmPort>(nh, limits, step_timeout, stop_);
   perception_ = std::make_unique<RosPerceptionPort>(nh, tracked_topic, stop_);
-  scene_ = std::make_unique<RosScenePort>(nh, scene);
+  scene_ = std::make_unique<RosScenePort>(nh, scene, stop_);
   progress_ = std::make_unique<RosProgressPort>(nh, "ros.visual_collision_learning." + getName(), names, seed_, *arm_);
   reach_ = std::make_unique<RosReachPort>(nh, stop_);
   thread_ = std::thread(&ExperimentDriverNodelet::run, this);
@@ -148,28 +148,43 @@ void ExperimentDriverNodelet::onInit() {
 void ExperimentDriverNodelet::warmUp() {
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(30.0);
   while (!stop_ && ros::ok() && (!arm_->connected() || !perception_->connected())) {
-    if (ros::WallTime::now() > deadline) throw experiment::PortError("nobody subscribes to arm/command or publishes body");
+    if (ros::WallTime::now() > deadline) {
+      throw experiment::PortError(std::string("within 30 s nobody ") +
+                                  (arm_->connected() ? "publishes body (the body detector)"
+                                                     : "subscribes to arm/command and publishes arm/step (the arm)"));
+    }
     ros::WallDuration(0.05).sleep();
   }
   // A bag re-run offline needs the first commands and frames: wait for the recorder to subscribe to them.
   if (!recorder_.empty()) {
     while (!stop_ && ros::ok() && !nodeSubscribes(recorder_, {"arm/command", "arm/step", "stereo/left/image_raw"})) {
-      if (ros::WallTime::now() > deadline) throw experiment::PortError(recorder_ + " (wait_for_recorder) records nothing");
+      if (ros::WallTime::now() > deadline) {
+        throw experiment::PortError(recorder_ + " (wait_for_recorder) did not subscribe to arm/command, arm/step and "
+                                    "stereo/left/image_raw within 30 s");
+      }
       ros::WallDuration(0.1).sleep();
     }
     ros::WallDuration(1.0).sleep();  // registered at the master; its connections follow
   }
   // Subscriptions connect asynchronously: the first probe must not be lost to a chain still connecting.
+  // A body that comes late (a loaded machine: SIFT behind) still says the chain is up.
+  std::vector<std::uint32_t> sent;
   for (int k = 0; k < 30 && !stop_ && ros::ok(); ++k) {
-    if (perception_->body(arm_->move(Eigen::Vector2d::Zero(), experiment::ArmPort::Mode::kRelative).id, 1.0)) return;
+    sent.push_back(arm_->move(Eigen::Vector2d::Zero(), experiment::ArmPort::Mode::kRelative).id);
+    for (std::uint32_t id : sent) {
+      if (perception_->body(id, id == sent.back() ? 1.0 : 0.0)) return;
+    }
   }
-  throw experiment::PortError("no body observation for 30 warm-up commands: is the body detector running?");
+  throw experiment::PortError("no body observation (body) for 30 warm-up commands, 1 s each: is the body detector "
+                              "running?");
 }
 
 void ExperimentDriverNodelet::run() {
   try {
     warmUp();
     experiment::ScenePort* scene = scene_->available() ? scene_.get() : nullptr;
+    if (!scene) NODELET_WARN("no sim/set_obstacles service within 5 s: no scene port (a real arm?)");
+    if (scene) arm_->setOnReconnect([this] { scene_->restore(); });  // a restarted simulator has its scene's obstacles
     experiment::PhaseContext context{*arm_, *perception_, scene, *progress_, seed_, reach_.get(), commands_in_flight_};
     experiment::runPhases(phases_, context);
     progress_->finish(false);

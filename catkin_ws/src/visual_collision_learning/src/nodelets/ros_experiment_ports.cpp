@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "jacobian_conversions.h"
+#include "scene_params.h"
 #include "visual_collision_learning/MotorCommand.h"
 
 #include <ros/master.h>
@@ -29,10 +30,22 @@ boost::shared_ptr<const M> IdMailbox<M>::take(std::uint32_t id, double timeout_s
   return m;
 }
 
+bool waitForService(ros::ServiceClient& client, double timeout_s, const std::atomic<bool>& stop) {
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
+  while (!stop && ros::ok()) {
+    if (client.exists()) return true;
+    if (ros::WallTime::now() > deadline) return false;
+    ros::WallDuration(0.1).sleep();
+  }
+  return false;
+}
+
 RosArmPort::RosArmPort(ros::NodeHandle& nh, const experiment::JointLimits& limits, double step_timeout,
                        const std::atomic<bool>& stop)
     : steps_(stop), limits_(limits), step_timeout_(step_timeout), stop_(stop) {
-  command_pub_ = nh.advertise<MotorCommand>("arm/command", 10);
+  command_pub_ = nh.advertise<MotorCommand>("arm/command", 10, [this](const ros::SingleSubscriberPublisher&) {
+    ++arm_connects_;
+  });
   step_sub_ = nh.subscribe<StepResult>("arm/step", 50, [this](const StepResultConstPtr& m) {
     ++answered_;
     if (m->id > highest_answered_) highest_answered_ = m->id;
@@ -40,8 +53,7 @@ RosArmPort::RosArmPort(ros::NodeHandle& nh, const experiment::JointLimits& limit
   });
 }
 
-experiment::ArmStep RosArmPort::move(const Eigen::Vector2d& q, Mode mode) {
-  if (stop_ || !ros::ok()) throw experiment::PortError("shutting down");
+std::uint32_t RosArmPort::send(const Eigen::Vector2d& q, Mode mode) {
   MotorCommandPtr cmd = boost::make_shared<MotorCommand>();
   cmd->header.stamp = ros::Time::now();
   next_id_ = std::max(next_id_, highest_answered_ + 1);
@@ -50,14 +62,53 @@ experiment::ArmStep RosArmPort::move(const Eigen::Vector2d& q, Mode mode) {
   cmd->q = {q[0], q[1]};
   command_pub_.publish(MotorCommandConstPtr(cmd));
   ++commands_;
-  const StepResultConstPtr step = steps_.take(cmd->id, step_timeout_);
-  if (stop_ || !ros::ok()) throw experiment::PortError("shutting down");
-  if (!step) {
-    throw experiment::PortError("no arm/step for command " + std::to_string(cmd->id) + " within " +
-                                std::to_string(step_timeout_) + " s: is the arm (simulator) running?");
+  return cmd->id;
+}
+
+experiment::ArmStep RosArmPort::move(const Eigen::Vector2d& q, Mode mode) {
+  StepResultConstPtr step;
+  std::uint32_t id = 0;
+  for (int resends = 0; !step; ++resends) {
+    if (stop_ || !ros::ok()) throw experiment::PortError("shutting down");
+    const std::uint32_t connects = arm_connects_;
+    bool arm_away = step_sub_.getNumPublishers() == 0;  // nobody answers arm/step: the command may go nowhere
+    id = send(q, mode);
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(step_timeout_);
+    ros::WallTime reconnected;  // zero: no new subscriber since the command went out
+    while (!step && !stop_ && ros::ok()) {
+      step = steps_.take(id, 0.1);
+      if (step) break;
+      const ros::WallTime now = ros::WallTime::now();
+      if (now > deadline) break;
+      if (step_sub_.getNumPublishers() == 0) arm_away = true;
+      if (reconnected.isZero() && arm_connects_ != connects) reconnected = now;
+      // Only an arm that went away (its arm/step publisher gone) and came back lost the command. A subscriber that
+      // connects meanwhile (a recorder, rostopic echo) is no restart: resending a RELATIVE command to an arm still
+      // busy with it would move it twice. A grace second for the new arm's connections.
+      if (arm_away && !reconnected.isZero() && now - reconnected > ros::WallDuration(1.0) && resends < kMaxResends &&
+          command_pub_.getNumSubscribers() > 0 && step_sub_.getNumPublishers() > 0) {
+        break;
+      }
+    }
+    if (stop_ || !ros::ok()) throw experiment::PortError("shutting down");
+    if (step) break;
+    if (ros::WallTime::now() > deadline || resends >= kMaxResends) {
+      throw experiment::PortError("no arm/step for command " + std::to_string(id) + " within " +
+                                  std::to_string(step_timeout_) + " s (after " + std::to_string(resends) +
+                                  " resends): is the arm (simulator) running?");
+    }
+    ROS_WARN("the arm came back (it left arm/step, then subscribed to arm/command again) while command %u was "
+             "unanswered: sending it again", id);
+    if (on_reconnect_) on_reconnect_();
   }
   if (step->q_before.size() != 2 || step->q_after.size() != 2 || step->dq_commanded.size() != 2) {
-    throw experiment::PortError("arm/step for command " + std::to_string(cmd->id) + " does not carry 2 joints");
+    throw experiment::PortError("arm/step for command " + std::to_string(id) + " does not carry 2 joints");
+  }
+  for (const double v : {step->q_before[0], step->q_before[1], step->q_after[0], step->q_after[1]}) {
+    // A real arm's adapter refuses so without joint states: no phase can go on without knowing where the arm is.
+    if (!std::isfinite(v)) {
+      throw experiment::PortError("arm/step for command " + std::to_string(id) + " has no joint readings: " + step->reason);
+    }
   }
   experiment::ArmStep out;
   out.id = step->id;
@@ -116,13 +167,26 @@ jacobian::JacobianGridSpec RosPerceptionPort::jacobianGrid(double timeout_s) {
     if (ros::WallTime::now() > deadline) break;
     ros::WallDuration(0.05).sleep();
   }
+  if (stop_ || !ros::ok()) throw experiment::PortError("shutting down");
   throw experiment::PortError("no jacobian_grid within " + std::to_string(timeout_s) +
                               " s: is the Jacobian estimator running?");
 }
 
 std::optional<experiment::CollisionSighting> RosPerceptionPort::collision(std::uint32_t command_id, double timeout_s) {
   const CollisionStateConstPtr m = collisions_.take(command_id, timeout_s);
-  if (!m) return std::nullopt;
+  if (!m) {
+    // A learner loaded again starts in its configured mode: if that is why the verdict is missing, give it ours.
+    if (learning_ >= 0 && !stop_ && ros::ok()) {
+      try {
+        setCollisionLearning(learning_ == 1);
+        ROS_WARN("no collision_state for command %u: set_learning(%s) sent again, in case the collision learner "
+                 "restarted", command_id, learning_ == 1 ? "true" : "false");
+      } catch (const experiment::PortError& e) {
+        ROS_WARN("no collision_state for command %u, and %s", command_id, e.what());
+      }
+    }
+    return std::nullopt;
+  }
   experiment::CollisionSighting c;
   c.id = m->id;
   c.responsible_model = m->responsible_model;
@@ -132,18 +196,27 @@ std::optional<experiment::CollisionSighting> RosPerceptionPort::collision(std::u
 }
 
 void RosPerceptionPort::setCollisionLearning(bool enabled) {
-  if (!set_learning_.waitForExistence(ros::Duration(10.0))) {
+  const double timeout_s = 10.0;
+  if (!waitForService(set_learning_, timeout_s, stop_)) {
+    if (stop_ || !ros::ok()) throw experiment::PortError("shutting down");
     throw experiment::PortError("no collision_learner/set_learning service within 10 s: is the collision learner running?");
   }
   std_srvs::SetBool srv;
   srv.request.data = enabled;
-  if (!set_learning_.call(srv) || !srv.response.success) {
+  if (!callWithin(set_learning_, srv, timeout_s)) {
+    throw experiment::PortError(std::string("collision_learner/set_learning(") + (enabled ? "true" : "false") +
+                                ") did not answer within 10 s");
+  }
+  if (!srv.response.success) {
     throw experiment::PortError("collision_learner/set_learning refused: " + srv.response.message);
   }
+  learning_ = enabled ? 1 : 0;
 }
 
 void RosScenePort::setObstacles(const std::vector<experiment::ObstaclePlacement>& obstacles) {
   SetObstacles srv;
+  // The scene's own obstacles stay: the phases place and lift only their test boxes.
+  for (const sim::Box& box : scene_.obstacles) srv.request.obstacles.push_back(boxToMsg(box));
   for (const experiment::ObstaclePlacement& o : obstacles) {
     Obstacle msg;
     msg.name = o.name;
@@ -157,8 +230,21 @@ void RosScenePort::setObstacles(const std::vector<experiment::ObstaclePlacement>
     msg.size.z = o.size[2];
     srv.request.obstacles.push_back(msg);
   }
-  if (!client_.call(srv)) throw experiment::PortError("sim/set_obstacles did not answer");
-  if (!srv.response.success) throw experiment::PortError("sim/set_obstacles refused: " + srv.response.message);
+  const std::string what = "sim/set_obstacles (" + std::to_string(srv.request.obstacles.size()) + " obstacles)";
+  if (!waitForService(client_, kServiceTimeout, stop_)) {
+    if (stop_ || !ros::ok()) throw experiment::PortError("shutting down");
+    throw experiment::PortError("no " + what + " service within 10 s: is the simulator running?");
+  }
+  if (!callWithin(client_, srv, kServiceTimeout)) throw experiment::PortError(what + " did not answer within 10 s");
+  if (!srv.response.success) throw experiment::PortError(what + " refused: " + srv.response.message);
+  last_ = std::make_unique<std::vector<experiment::ObstaclePlacement>>(obstacles);
+}
+
+void RosScenePort::restore() {
+  if (!last_) return;
+  const std::vector<experiment::ObstaclePlacement> obstacles = *last_;
+  setObstacles(obstacles);
+  ROS_WARN("the simulator came back: its %zu obstacle(s) set again", obstacles.size());
 }
 
 bool nodeSubscribes(const std::string& node, const std::vector<std::string>& topics) {

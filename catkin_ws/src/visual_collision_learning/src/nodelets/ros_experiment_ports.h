@@ -13,13 +13,48 @@
 #include <ros/ros.h>
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace visual_collision_learning {
+
+/// Waits up to timeout_s [s] for `client`'s service to exist; false on timeout or shutdown (`stop`).
+bool waitForService(ros::ServiceClient& client, double timeout_s, const std::atomic<bool>& stop);
+
+/// client.call(srv), given up after timeout_s [s] (roscpp's call has no timeout: a server stuck in its callback
+/// would hold the driver for ever). false when the call failed or did not end in time; the call, if still running,
+/// ends on its own thread, and its answer is dropped.
+template <typename Srv>
+bool callWithin(ros::ServiceClient client, Srv& srv, double timeout_s) {
+  struct Shared {
+    std::mutex mutex;
+    std::condition_variable cond;
+    bool done = false, ok = false;
+    Srv srv;
+  };
+  auto shared = std::make_shared<Shared>();
+  shared->srv = srv;
+  std::thread([client, shared]() mutable {
+    Srv local = shared->srv;
+    const bool ok = client.call(local);
+    std::lock_guard<std::mutex> lock(shared->mutex);
+    shared->srv = local;
+    shared->ok = ok;
+    shared->done = true;
+    shared->cond.notify_all();
+  }).detach();
+  std::unique_lock<std::mutex> lock(shared->mutex);
+  if (!shared->cond.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] { return shared->done; })) return false;
+  srv = shared->srv;
+  return shared->ok;
+}
 
 /// Waits on messages keyed by command id; every wait ends on arrival, on timeout or on shutdown.
 template <typename M>
@@ -45,8 +80,15 @@ class IdMailbox {
 
 class RosArmPort : public experiment::ArmPort {
  public:
+  /// A command is sent again at most this often when the arm restarts while it is unanswered.
+  static constexpr int kMaxResends = 3;
   RosArmPort(ros::NodeHandle& nh, const experiment::JointLimits& limits, double step_timeout, const std::atomic<bool>& stop);
+  /// Waits up to step_timeout for the command's arm/step. A command published while the arm was away (the simulator
+  /// restarted) is lost: when the arm's arm/step publisher went away and a subscriber connects to arm/command again
+  /// while it is unanswered, it is sent again under a new id (after `on_reconnect`, which puts the scene back), up to
+  /// kMaxResends times. A new subscriber alone (a recorder) sends nothing again.
   experiment::ArmStep move(const Eigen::Vector2d& q, Mode mode) override;
+  void setOnReconnect(std::function<void()> on_reconnect) { on_reconnect_ = std::move(on_reconnect); }
   experiment::JointLimits jointLimits() const override { return limits_; }
   std::uint32_t commandsSent() const { return commands_; }
   /// Every arm/step seen, the planner's commands too (a phase through the reach action sends none itself).
@@ -56,8 +98,12 @@ class RosArmPort : public experiment::ArmPort {
   void wakeAll() { steps_.wakeAll(); }
 
  private:
+  std::uint32_t send(const Eigen::Vector2d& q, Mode mode);
+
   ros::Publisher command_pub_;
   ros::Subscriber step_sub_;
+  std::function<void()> on_reconnect_;
+  std::atomic<std::uint32_t> arm_connects_{0};  // subscribers that connected to arm/command
   IdMailbox<StepResult> steps_;
   experiment::JointLimits limits_;
   double step_timeout_;
@@ -77,6 +123,8 @@ class RosPerceptionPort : public experiment::PerceptionPort {
   std::optional<experiment::BodySighting> body(std::uint32_t command_id, double timeout_s) override;
   std::optional<experiment::BodySighting> trackedBody(std::uint32_t command_id, double timeout_s) override;
   jacobian::JacobianGridSpec jacobianGrid(double timeout_s) override;
+  /// std::nullopt when no verdict comes in time; then the learning mode last set is sent again (best effort): a
+  /// collision learner unloaded and loaded again starts in its configured mode and would silently stop memorising.
   std::optional<experiment::CollisionSighting> collision(std::uint32_t command_id, double timeout_s) override;
   void setCollisionLearning(bool enabled) override;
   bool connected() const { return body_sub_.getNumPublishers() > 0; }
@@ -93,21 +141,29 @@ class RosPerceptionPort : public experiment::PerceptionPort {
   IdMailbox<CollisionState> collisions_;
   std::mutex grid_mutex_;
   JacobianGridConstPtr grid_;
+  int learning_ = -1;  // the collision learner's mode as last set: -1 never, 0 off, 1 on
   const std::atomic<bool>& stop_;
 };
 
 /// sim/set_obstacles; on a real arm there is no such service and the driver has no scene port.
 class RosScenePort : public experiment::ScenePort {
  public:
-  RosScenePort(ros::NodeHandle& nh, const sim::SceneConfig& scene)
-      : client_(nh.serviceClient<SetObstacles>("sim/set_obstacles")), scene_(scene) {}
+  /// Waits for sim/set_obstacles and its answer this long [s] at most.
+  static constexpr double kServiceTimeout = 10.0;
+  RosScenePort(ros::NodeHandle& nh, const sim::SceneConfig& scene, const std::atomic<bool>& stop)
+      : client_(nh.serviceClient<SetObstacles>("sim/set_obstacles")), scene_(scene), stop_(stop) {}
   const sim::SceneConfig& description() const override { return scene_; }
+  /// @throws experiment::PortError naming the service when it is absent, silent or refuses, within kServiceTimeout.
   void setObstacles(const std::vector<experiment::ObstaclePlacement>& obstacles) override;
-  bool available() { return client_.waitForExistence(ros::Duration(5.0)); }
+  /// The obstacles set last, again: a restarted simulator starts with its scene's.
+  void restore();
+  bool available() { return waitForService(client_, 5.0, stop_); }
 
  private:
   ros::ServiceClient client_;
   sim::SceneConfig scene_;
+  const std::atomic<bool>& stop_;
+  std::unique_ptr<std::vector<experiment::ObstaclePlacement>> last_;  // nullptr: never set
 };
 
 /// experiment/status (latched) and the console, under the driver's logger name.

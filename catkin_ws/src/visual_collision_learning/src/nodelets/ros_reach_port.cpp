@@ -1,12 +1,20 @@
 #include "ros_reach_port.h"
 
+#include <cstdio>
 #include <string>
 
 namespace visual_collision_learning {
 
 experiment::ReachOutcome RosReachPort::reach(const Eigen::Vector2d& target_px, std::uint32_t max_steps, double timeout_s) {
-  if (!client_.waitForServer(ros::Duration(10.0))) {
-    throw experiment::PortError("no reach action server within 10 s: is the GridPlanner running?");
+  char target[80];
+  std::snprintf(target, sizeof(target), "(%.1f, %.1f) px", target_px.x(), target_px.y());
+  const ros::WallTime server_deadline = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (!client_.waitForServer(ros::Duration(0.1))) {  // in slices: a shutdown must not wait for it
+    if (stop_ || !ros::ok()) throw experiment::PortError("shutting down");
+    if (ros::WallTime::now() > server_deadline) {
+      throw experiment::PortError(std::string("no reach action server within 10 s for the goal ") + target +
+                                  ": is the GridPlanner running?");
+    }
   }
   ReachGoal goal;
   goal.target.x = target_px.x();
@@ -21,7 +29,8 @@ experiment::ReachOutcome RosReachPort::reach(const Eigen::Vector2d& target_px, s
     }
     if (ros::WallTime::now() > deadline) {
       client_.cancelGoal();
-      throw experiment::PortError("no reach result within " + std::to_string(timeout_s) + " s (goal cancelled)");
+      throw experiment::PortError("no reach result for the goal " + std::string(target) + " within " +
+                                  std::to_string(timeout_s) + " s (goal cancelled)");
     }
   }
   const actionlib::SimpleClientGoalState state = client_.getState();

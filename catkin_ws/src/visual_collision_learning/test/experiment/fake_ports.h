@@ -68,6 +68,7 @@ class FakePerception : public PerceptionPort {
   std::optional<CollisionSighting> collision(std::uint32_t id, double /*timeout_s*/) override {
     collisions_asked.push_back(id);
     if (arm) sent_when_asked.push_back(arm->sent.size());
+    if (silent_learner) return std::nullopt;
     CollisionSighting c;
     c.id = id;
     return c;
@@ -79,6 +80,7 @@ class FakePerception : public PerceptionPort {
   std::vector<std::size_t> sent_when_asked;
   std::vector<bool> learning;
   bool has_grid = true;
+  bool silent_learner = false;  ///< no verdict at all, as when the collision learner is gone
   jacobian::JacobianGridSpec grid;
 };
 

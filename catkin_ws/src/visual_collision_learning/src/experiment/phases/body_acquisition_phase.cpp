@@ -1,6 +1,7 @@
 #include "visual_collision_learning/experiment/phases/body_acquisition_phase.h"
 
 #include "visual_collision_learning/common/config_error.h"
+#include "visual_collision_learning/experiment/missing_observations.h"
 #include "visual_collision_learning/experiment/observation_window.h"
 #include "visual_collision_learning/experiment/progress_rate.h"
 
@@ -44,6 +45,8 @@ void BodyAcquisitionPhase::run(PhaseContext& context) {
   std::uint32_t found = 0;
   ObservationWindow window(context.commands_in_flight);  // open loop: the plan is made in advance
   const ProgressRate pace(context.progress);
+  MissingObservations missing("body_acquisition", "body observation (body)",
+                              "the body detector running, and pairing its frames with arm/step", kMaxMissingBodies);
   for (std::uint32_t i = 0; i < total; ++i) {
     window.beforeSend();
     context.arm.move(plan[i].posture, ArmPort::Mode::kAbsolute);
@@ -52,7 +55,7 @@ void BodyAcquisitionPhase::run(PhaseContext& context) {
     const ArmStep probe = context.arm.move(plan[i].displacement, ArmPort::Mode::kRelative);
     window.observe([&, id = probe.id]() {
       const std::optional<BodySighting> body = context.perception.body(id, config_.body_timeout);
-      if (!body) context.progress.warn("body_acquisition: no body observation for command " + std::to_string(id));
+      missing.record(context.progress, id, body.has_value(), config_.body_timeout);
       found += body && body->found ? 1 : 0;
       ++progress.index;
       progress.probe_id = id;
@@ -66,6 +69,7 @@ void BodyAcquisitionPhase::run(PhaseContext& context) {
     });
   }
   window.drain();
+  missing.summarise(context.progress);
   progress.probe_id = 0;
   progress.phase_done = true;
   context.progress.report(progress);

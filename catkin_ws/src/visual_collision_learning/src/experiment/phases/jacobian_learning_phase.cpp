@@ -3,6 +3,7 @@
 #include "visual_collision_learning/common/config_error.h"
 #include "visual_collision_learning/experiment/body_acquisition_plan.h"
 #include "visual_collision_learning/experiment/jacobian_sweep.h"
+#include "visual_collision_learning/experiment/missing_observations.h"
 #include "visual_collision_learning/experiment/observation_window.h"
 #include "visual_collision_learning/experiment/progress_rate.h"
 
@@ -83,7 +84,11 @@ void JacobianLearningPhase::run(PhaseContext& context) {
   ObservationWindow window(context.commands_in_flight);
   // Consecutive probes without the learners' body: a tracker without a model (body acquisition neither ran nor was
   // loaded) would otherwise cost a timeout at each of hundreds of probes.
-  int missing_in_a_row = 0;
+  MissingObservations missing("jacobian_learning",
+                              "observation of the learners' body (body/tracked; body with body_source: cluster)",
+                              "the body tracker running with a model (run body_acquisition first, or give "
+                              "body_tracker/load_model)",
+                              kMaxMissingBodies);
   auto move = [&](const Eigen::Vector2d& q, ArmPort::Mode mode) {
     window.beforeSend();
     context.arm.move(q, mode);
@@ -93,16 +98,8 @@ void JacobianLearningPhase::run(PhaseContext& context) {
     window.beforeSend();
     const ArmStep step = context.arm.move(q, mode);
     window.observe([&, set, id = step.id]() {
-      if (!context.perception.trackedBody(id, config_.body_timeout)) {
-        context.progress.warn(set + ": no body observation for command " + std::to_string(id));
-        if (++missing_in_a_row >= kMaxMissingBodies) {
-          throw PortError("no observation of the learners' body (body/tracked) for " + std::to_string(missing_in_a_row) +
-                          " commands in a row: is the body tracker running with a model (run body_acquisition first, "
-                          "or give body_tracker/load_model)?");
-        }
-      } else {
-        missing_in_a_row = 0;
-      }
+      missing.record(context.progress, id, context.perception.trackedBody(id, config_.body_timeout).has_value(),
+                     config_.body_timeout);
       ++progress.index;
       progress.probe_set = set;
       progress.probe_id = id;
@@ -157,6 +154,7 @@ void JacobianLearningPhase::run(PhaseContext& context) {
     context.progress.info("[jacobian_learning] " + std::to_string(config_.sequence) + " chained commands done");
   }
   window.drain();
+  missing.summarise(context.progress);
   progress.probe_set = "jacobian_learning";
   progress.probe_id = 0;
   progress.phase_done = true;

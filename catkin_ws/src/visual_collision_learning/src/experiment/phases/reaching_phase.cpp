@@ -130,8 +130,8 @@ void ReachingPhase::run(PhaseContext& context) {
     const std::optional<Eigen::Vector2d> target_px = observeTargetPixel(context, target, config_.body_timeout);
     if (!target_px) {
       char line[200];
-      std::snprintf(line, sizeof(line), "reaching: no tracked body at target posture (%.3f, %.3f) rad; drawing another",
-                    target[0], target[1]);
+      std::snprintf(line, sizeof(line), "reaching: no tracked body (body/tracked) at target posture (%.3f, %.3f) rad "
+                    "within %.1f s; drawing another", target[0], target[1], config_.body_timeout);
       context.progress.warn(line);
       if (++missing_in_a_row >= kMaxMissingBodies) {
         throw PortError("no tracked body (body/tracked) at " + std::to_string(missing_in_a_row) +

@@ -10,6 +10,8 @@ namespace experiment {
 /// the body detector finds the body in every before/after pair. Probes are labelled "body_acquisition".
 class BodyAcquisitionPhase : public Phase {
  public:
+  /// This many probes in a row without a body observation end the phase with a PortError: the detector is gone.
+  static constexpr int kMaxMissingBodies = 5;
   struct Config {
     int poses = 0;            ///< P (the paper: 116), in [1, 100000]
     double min_step = 0;      ///< smallest |dq| of a probe [rad]
