@@ -15,6 +15,10 @@ JOBS     ?= 2
 # offline.launch; RECORD=false skips it.
 RECORD   ?= true
 ROS_PORT ?= 11411
+# make soak: its own master port, the commands it drives and where soak.json goes.
+SOAK_PORT ?= 11611
+COMMANDS ?= 3000
+SOAK_RESULTS ?= $(CURDIR)/results/soak
 # catkin needs /usr/bin/python3 (with catkin_pkg) even when another python3 comes first on PATH.
 ROS_ENV  := export PATH=/usr/bin:$$PATH; \
             if [ -f /opt/ros/noetic/setup.bash ]; then source /opt/ros/noetic/setup.bash; fi;
@@ -22,7 +26,7 @@ DEVEL    := $(ROS_ENV) source $(WS)/devel/setup.bash;
 CMAKE_ARGS := -DCMAKE_BUILD_TYPE=Release -DCATKIN_ENABLE_TESTING=ON \
               $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 
-.PHONY: deps build demo sim-demo test bench lint clean
+.PHONY: deps build demo sim-demo eval test sanitize bench soak lint clean
 
 deps:
 	@bash tools/install_deps.sh
@@ -50,6 +54,19 @@ demo: build
 	@if [ "$(RECORD)" = true ]; then test -s $(RESULTS)/experiment.bag || { echo "demo: no experiment.bag in $(RESULTS)"; exit 1; }; fi
 	@echo; cat $(RESULTS)/report.md
 
+# The whole experiment, one parameter set (config/experiment.yaml), on every scene and seed given (default: every
+# config/scenes/*.yaml, seed 1), EVAL_JOBS runs at once on masters of their own (0: one per two cores):
+# $(EVAL_RESULTS)/summary.{md,json}, a row per scene and seed beside the paper and the targets. Fails when a run
+# fails; a missed target is in the table, not a failure. make eval SCENES=a.yaml,b.yaml SEEDS=1,2,3
+SCENES   ?=
+SEEDS    ?= 1
+EVAL_JOBS ?= 0
+EVAL_PORT ?= 11711
+EVAL_RESULTS ?= $(CURDIR)/results/eval
+eval: build
+	@$(DEVEL) rosrun $(PKG) eval.py --results $(EVAL_RESULTS) --seeds $(SEEDS) --jobs $(EVAL_JOBS) \
+	  --port $(EVAL_PORT) $(if $(SCENES),--scenes $(SCENES))
+
 # The simulator alone through a scripted sweep (stereo images, a blocked command): results/sim/.
 sim-demo: build
 	@mkdir -p $(CURDIR)/results/sim
@@ -69,12 +86,27 @@ test: build
 	@lint_rc=0; $(ROS_ENV) cd $(WS)/src && catkin_lint -W2 --strict $(PKG) || lint_rc=$$?; \
 	  /usr/bin/python3 $(CURDIR)/tools/count_test_results.py $(WS)/build/test_results --check catkin_lint=$$lint_rc
 
+# The gtests and rostests built with AddressSanitizer and UndefinedBehaviorSanitizer in catkin_ws/build_sanitize and
+# devel_sanitize (not part of make test: a sanitized build and run take long). Fails on any failed test or report.
+sanitize: deps
+	@JOBS=$(JOBS) bash tools/sanitize.sh
+
 # The benchmarks are built with the workspace; run each one.
 bench: build
 	@for b in $(WS)/devel/lib/$(PKG)/*_bench; do echo "== $$(basename $$b)"; $$b --benchmark_counters_tabular=true; done
+
+# A soak (not a timed test): the simulator and the learners in one manager through $(COMMANDS) commands; fails if
+# one is lost or the manager's resident memory grows 5 % or more: $(SOAK_RESULTS)/soak.json.
+soak: build
+	@rm -f $(SOAK_RESULTS)/soak.json
+	@mkdir -p $(SOAK_RESULTS)
+	@$(DEVEL) export ROS_MASTER_URI=http://localhost:$(SOAK_PORT); \
+	  roslaunch -p $(SOAK_PORT) $(PKG) soak.launch results_dir:=$(SOAK_RESULTS) commands:=$(COMMANDS) 2>&1 | \
+	  grep --line-buffered -E '\[soak\]|\[body_tracker\]|\[jacobian_estimator\]|learning (on|off)|FATAL|ERROR|died' || true
+	@$(DEVEL) rosrun $(PKG) soak.py --check $(SOAK_RESULTS)/soak.json
 
 lint: deps
 	@$(ROS_ENV) cd $(WS)/src && catkin_lint -W2 $(PKG)
 
 clean:
-	rm -rf $(WS)/build $(WS)/devel
+	rm -rf $(WS)/build $(WS)/devel $(WS)/build_sanitize $(WS)/devel_sanitize

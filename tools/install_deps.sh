@@ -20,7 +20,7 @@ else
     ros-message-generation ros-message-runtime libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev
     libvisualization-msgs-dev libtf2-msgs-dev libstd-srvs-dev libstereo-msgs-dev ros-stereo-image-proc
     libstereo-image-proc-dev python3-sensor-msgs python3-visualization-msgs python3-geometry-msgs
-    python3-std-msgs python3-actionlib python3-actionlib-msgs python3-stereo-msgs python3-nodelet python3-rosgraph-msgs rosbash"
+    python3-std-msgs python3-std-srvs python3-actionlib python3-actionlib-msgs python3-stereo-msgs python3-nodelet python3-rosgraph-msgs rosbash"
 fi
 
 missing=()

@@ -59,8 +59,9 @@ include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${BULLE
 # --- ROS-free core: one library per module folder, each linking only what it needs ---------------
 # The learners (vision, jacobian, collision, planning) never link the simulator; the evaluation module
 # is the only one that reads ground truth. Adding a file to a module folder needs no edit here.
-set(VCL_MODULES common sim vision jacobian collision planning experiment evaluation)
+set(VCL_MODULES common arm_interface sim vision jacobian collision planning experiment evaluation)
 set(VCL_common_LINKS ${OpenCV_LIBS})
+set(VCL_arm_interface_LINKS common)
 set(VCL_sim_LINKS common ${OpenCV_LIBS} ${BULLET_LIBRARIES} ${OSMESA_LIBRARIES})
 set(VCL_vision_LINKS common ${OpenCV_LIBS})
 set(VCL_jacobian_LINKS common ${VISP_LIBRARIES})
@@ -89,6 +90,7 @@ endforeach()
 
 # --- Thin ROS wrappers -------------------------------------------------------------------------
 add_library(${PROJECT_NAME}_nodelets
+  src/nodelets/arm_interface_conversions.cpp
   src/nodelets/body_detector_nodelet.cpp
   src/nodelets/body_tracker_nodelet.cpp
   src/nodelets/body_tracking_conversions.cpp
@@ -101,11 +103,13 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/feature_conversions.cpp
   src/nodelets/feature_extractor_nodelet.cpp
   src/nodelets/grid_planner_nodelet.cpp
+  src/nodelets/input_checks.cpp
   src/nodelets/jacobian_conversions.cpp
   src/nodelets/jacobian_estimator_nodelet.cpp
   src/nodelets/learning_switches.cpp
   src/nodelets/param_reader.cpp
   src/nodelets/planner_conversions.cpp
+  src/nodelets/position_command_adapter_nodelet.cpp
   src/nodelets/reach_recorder.cpp
   src/nodelets/ros_experiment_ports.cpp
   src/nodelets/ros_reach_port.cpp
@@ -127,10 +131,12 @@ install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 install(FILES test/rostest/test_nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test/rostest)
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 catkin_install_python(PROGRAMS
+  scripts/eval.py
   scripts/make_report.py
   scripts/offline_player.py
   scripts/reach.py
   scripts/sim_sweep.py
+  scripts/soak.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # --- Tests -------------------------------------------------------------------------------------
@@ -161,6 +167,7 @@ if(CATKIN_ENABLE_TESTING)
 
   add_rostest(test/rostest/simulator_topics.test)
   add_rostest(test/rostest/simulator_bad_params.test)
+  add_rostest(test/rostest/bad_input.test)
   add_rostest(test/rostest/stereo_image_proc.test)
   add_rostest(test/rostest/body_detection.test)
   add_rostest(test/rostest/body_tracking.test)
@@ -168,10 +175,13 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/collision_learning.test)
   add_rostest(test/rostest/reach.test)
   add_rostest(test/rostest/feature_burst.test)
+  add_rostest(test/rostest/fault_relay.test)
+  add_rostest(test/rostest/fault_reload.test)
   add_rostest(test/rostest/rviz_replay.test)
   add_rostest(test/rostest/offline_rerun.test)
   add_rostest(test/rostest/distributed.test)
   add_rostest(test/rostest/live_params.test)
+  add_rostest(test/rostest/real_arm.test)
 
   # Unset args: replay.launch and offline.launch need bag:=, the includes their results_dir.
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES IGNORE_UNSET_ARGS)

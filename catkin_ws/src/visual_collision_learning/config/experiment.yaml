@@ -21,12 +21,8 @@ experiment_driver:
     held_out_step: [0.0349, 0.0873]  # |dq| of both [rad] (2..5 deg)
     body_timeout: 10.0
     grid_timeout: 30.0        # wait for the estimator's latched jacobian_grid [s]
-  collision_learning:         # paper Sec. 3.3, 4.3, Table 1: a box beside link 2 at A (learning and test), then at B
-    box_size: [0.08, 0.08, 0.15]   # [m]
-    place_a: [0.20, 0.25]     # the posture at which link 2 touches the box, as fractions of each joint's range
-    place_b: [0.85, 0.45]     # never seen while learning; 0.2 m from A in the default scene, as in the paper
-    along: 0.7                # the box stands at 70 % of link 2's length
-    gap: 0.005                # [m] between link 2 and the box at the touch posture
+  collision_learning:         # paper Sec. 3.3, 4.3, Table 1: a box beside link 2 at A (learning and test), then at B;
+                              # the box, A and B are the scene's (its test_box section): nothing here depends on it
     episodes: 30              # learning approaches
     back_off: [0.035, 0.175]  # an approach starts 2..10 deg back in q2 from the touch posture [rad]
     spread: 0.08              # and within +-4.6 deg of it in q1 [rad]
@@ -61,10 +57,7 @@ experiment_driver:
     max_steps: 0              # 0: the planner's default
     goal_timeout: 600.0       # [s]
     body_timeout: 10.0        # [s]
-    box_size: [0.08, 0.08, 0.15]   # [m]; this and the next three are collision_learning's place B
-    place: [0.85, 0.45]       # the posture at which link 2 touches the box, fractions of each joint's range
-    along: 0.7                # the box stands at 70 % of link 2's length
-    gap: 0.005                # [m] between link 2 and the box at the touch posture
+                              # the box: the scene's test box at its place B, as in collision_learning's test at B
     clearance: 0.01           # a trial's start and target at least this far from the box [m]
     path_clearance: 0.002     # the way round: joint-grid cells at least this far from the box are free [m]
     line_step: 0.01           # the straight joint path is checked for the box every 0.01 rad (0.6 deg)

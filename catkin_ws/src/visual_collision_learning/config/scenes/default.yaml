@@ -27,7 +27,17 @@ background:
   center_x: 0.12
   center_y: 0.17
   z: -0.06
-obstacles: []
+obstacles: []                      # the scene's own boxes; they stay while the driver places its test box
+test_box:                          # the box the experiment driver stands beside link 2 (collision learning, avoidance)
+  size: [0.08, 0.08, 0.15]         # along link 2, across it, height [m]
+  yaw: 0.0                         # about z from link 2's direction at the touch posture [rad]
+  place_a: [0.20, 0.25]            # the posture where link 2 touches it while learning, fractions of each joint's range
+  place_b: [0.85, 0.45]            # never seen while learning; 0.2 m from A here, as in the paper
+  along: 0.7                       # its centre at 70 % of link 2's length
+  gap: 0.005                       # [m] between link 2 and its nearest point at the touch posture
+textures:
+  arm: confetti                    # confetti: dense marks (~160 SIFT keypoints on link 2); sparse: ~30, a real arm's
+  obstacles: own                   # own: warm colours; like_arm: link 2's palette and marks
 simulation:
   max_substep: 0.0087266           # 0.5 deg between collision checks
   stop_at_contact: true            # a real arm stops at the contact (the next push then leaves it there, Eq. 6);

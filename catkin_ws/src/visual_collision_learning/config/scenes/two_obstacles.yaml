@@ -1,5 +1,6 @@
-# One box obstacle in the reach of link 2 (the paper's obstacle, place A). Otherwise as default.yaml.
-# Loaded into the Simulator nodelet's private namespace; an unknown key is refused at load.
+# Two obstacles at once: a box of the scene's own stands in view but out of the arm's reach throughout (it must never
+# be mistaken for a collision), while the driver's test box is larger, lower, turned 20 deg from link 2 and at other
+# places A and B. Otherwise as default.yaml. Units: metres and radians (REP 103).
 arm:
   link_length: [0.30, 0.25]
   link_width: [0.06, 0.05]
@@ -27,15 +28,26 @@ background:
   center_x: 0.12
   center_y: 0.17
   z: -0.06
-obstacles:
-  - name: box_a
-    position: [0.02, 0.40, 0.04]   # box centre, world frame
-    yaw: 0.0
-    size: [0.08, 0.08, 0.16]
+obstacles:                         # the scene's own boxes; they stay while the driver places its test box
+  - name: bystander
+    position: [-0.24, 0.42, 0.01]  # box centre, world frame: 0.47 m from the nearest link-1 tip, out of reach
+    yaw: 0.4
+    size: [0.10, 0.07, 0.14]
+test_box:                          # the box the experiment driver stands beside link 2 (collision learning, avoidance)
+  size: [0.11, 0.07, 0.10]         # along link 2, across it, height [m]
+  yaw: 0.35                        # about z from link 2's direction at the touch posture [rad]
+  place_a: [0.30, 0.30]            # the posture where link 2 touches it while learning, fractions of each joint's range
+  place_b: [0.85, 0.45]            # never seen while learning (the default scene's: the reach demo stays clear of it)
+  along: 0.7                       # its centre at 70 % of link 2's length
+  gap: 0.005                       # [m] between link 2 and its nearest point at the touch posture
+textures:
+  arm: confetti                    # confetti: dense marks (~160 SIFT keypoints on link 2); sparse: ~30, a real arm's
+  obstacles: own                   # own: warm colours; like_arm: link 2's palette and marks
 simulation:
   max_substep: 0.0087266           # 0.5 deg between collision checks
-  stop_at_contact: false           # false: a blocked command leaves the arm where it was (paper Eq. 6)
+  stop_at_contact: true            # a real arm stops at the contact (the next push then leaves it there, Eq. 6);
+                                   # false: a blocked command leaves the arm where it was
   pixel_noise_stddev: 0.0
   noise_seed: 1
-  texture_seed: 7
+  texture_seed: 17
   texels_per_metre: 1500.0

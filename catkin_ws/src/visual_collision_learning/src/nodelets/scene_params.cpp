@@ -62,6 +62,32 @@ sim::SceneConfig readScene(ParamReader& params) {
   std::vector<ParamReader> obstacles = params.list("obstacles");
   for (std::size_t i = 0; i < obstacles.size(); ++i) c.obstacles.push_back(readBox(obstacles[i], i));
 
+  ParamReader box = params.child("test_box");
+  box.get("size", c.test_box.size);
+  box.get("yaw", c.test_box.yaw);
+  std::array<double, 2> place_a{{c.test_box.place_a[0], c.test_box.place_a[1]}}, place_b{{c.test_box.place_b[0], c.test_box.place_b[1]}};
+  box.get("place_a", place_a);
+  box.get("place_b", place_b);
+  c.test_box.place_a = Eigen::Vector2d(place_a[0], place_a[1]);
+  c.test_box.place_b = Eigen::Vector2d(place_b[0], place_b[1]);
+  box.get("along", c.test_box.along);
+  box.get("gap", c.test_box.gap);
+  box.rejectUnknown();
+
+  ParamReader textures = params.child("textures");
+  std::string arm_texture = "confetti", obstacle_texture = "own";
+  textures.get("arm", arm_texture);
+  textures.get("obstacles", obstacle_texture);
+  textures.rejectUnknown();
+  if (arm_texture != "confetti" && arm_texture != "sparse") {
+    throw ParamError(textures.fullName("arm") + ": must be confetti or sparse, got '" + arm_texture + "'");
+  }
+  if (obstacle_texture != "own" && obstacle_texture != "like_arm") {
+    throw ParamError(textures.fullName("obstacles") + ": must be own or like_arm, got '" + obstacle_texture + "'");
+  }
+  c.arm_texture = arm_texture == "sparse" ? sim::ArmTexture::kSparse : sim::ArmTexture::kConfetti;
+  c.obstacle_texture = obstacle_texture == "like_arm" ? sim::ObstacleTexture::kLikeArm : sim::ObstacleTexture::kOwn;
+
   ParamReader sim = params.child("simulation");
   sim.get("max_substep", c.max_substep);
   sim.get("stop_at_contact", c.stop_at_contact);

@@ -96,6 +96,22 @@ void validate(const SceneConfig& config) {
   }
   if (config.obstacles.size() > 200) throw ConfigError("obstacles", "at most 200 obstacles");
 
+  const TestBoxConfig& box = config.test_box;
+  for (int i = 0; i < 3; ++i) requirePositive(box.size[i], indexed("test_box.size", i));
+  requireFinite(box.yaw, "test_box.yaw");
+  if (std::abs(box.yaw) > 0.5 * M_PI + 1e-9) throw ConfigError("test_box.yaw", "must be in [-pi/2, pi/2] rad");
+  for (const auto& [name, place] : {std::make_pair("test_box.place_a", box.place_a),
+                                    std::make_pair("test_box.place_b", box.place_b)}) {
+    for (int i = 0; i < 2; ++i) {
+      requireFinite(place[i], indexed(name, i));
+      if (place[i] < 0 || place[i] > 1) throw ConfigError(indexed(name, i), "fractions of the joint range must be in [0, 1]");
+    }
+  }
+  requirePositive(box.along, "test_box.along");
+  if (box.along > 1) throw ConfigError("test_box.along", "must be in (0, 1] (a fraction of link 2's length)");
+  requireFinite(box.gap, "test_box.gap");
+  if (box.gap < 0 || box.gap >= 0.1) throw ConfigError("test_box.gap", "must be in [0, 0.1) m");
+
   requirePositive(config.max_substep, "max_substep");
   if (config.max_substep > 0.2) throw ConfigError("max_substep", "must be <= 0.2 rad so thin obstacles are not skipped");
   requireFinite(config.pixel_noise_stddev, "pixel_noise_stddev");

@@ -20,6 +20,15 @@ const TexturePalette kBasePalette{cv::Vec3b(70, 70, 75), 50, 1.0};
 const TexturePalette kLink1Palette{cv::Vec3b(60, 110, 200), 90, 2.0};
 const TexturePalette kLink2Palette{cv::Vec3b(120, 200, 70), 90, 2.0};
 const TexturePalette kObstaclePalette{cv::Vec3b(215, 80, 50), 60, 1.2};
+// textures/arm: sparse — a nearly plain link with a few contrasting marks, ~20-40 SIFT keypoints a link in the default
+// camera instead of hundreds: what a real arm's plastic or metal gives (the paper's hand had about 30).
+const TexturePalette kSparseLink1Palette{cv::Vec3b(60, 110, 200), 90, 0.12, 4};
+const TexturePalette kSparseLink2Palette{cv::Vec3b(120, 200, 70), 90, 0.12, 4};
+
+const TexturePalette& linkPalette(const SceneConfig& config, int link) {
+  if (config.arm_texture == ArmTexture::kSparse) return link == 1 ? kSparseLink1Palette : kSparseLink2Palette;
+  return link == 1 ? kLink1Palette : kLink2Palette;
+}
 
 std::string jointText(const JointVector& q) {
   std::ostringstream s;
@@ -48,8 +57,8 @@ Simulator::Simulator(const SceneConfig& config) : config_(config), kinematics_(c
   const int tile = static_cast<int>(std::lround(kTextureTileMetres * config_.texels_per_metre));
   const double mark_px = 0.006 * config_.texels_per_metre;  // marks of about 6 mm
   const std::uint32_t seed = config_.texture_seed;
-  texture_link1_ = renderer_->addTexture(generateTexture(tile, tile, seed * 1000u + 1u, mark_px, kLink1Palette));
-  texture_link2_ = renderer_->addTexture(generateTexture(tile, tile, seed * 1000u + 2u, mark_px, kLink2Palette));
+  texture_link1_ = renderer_->addTexture(generateTexture(tile, tile, seed * 1000u + 1u, mark_px, linkPalette(config_, 1)));
+  texture_link2_ = renderer_->addTexture(generateTexture(tile, tile, seed * 1000u + 2u, mark_px, linkPalette(config_, 2)));
   texture_base_ = renderer_->addTexture(generateTexture(tile, tile, seed * 1000u + 3u, mark_px, kBasePalette));
   // The background gets one unrepeated texture over its whole extent (repeats would give SIFT twins), at a
   // lower resolution: it is larger than anything else and only needs to match the pixel density.
@@ -71,7 +80,11 @@ int Simulator::obstacleTexture(std::size_t index) {
   while (obstacle_textures_.size() <= index) {
     const int tile = static_cast<int>(std::lround(kTextureTileMetres * config_.texels_per_metre));
     const std::uint32_t seed = config_.texture_seed * 1000u + 10u + static_cast<std::uint32_t>(obstacle_textures_.size());
-    obstacle_textures_.push_back(renderer_->addTexture(generateTexture(tile, tile, seed, 0.006 * config_.texels_per_metre, kObstaclePalette)));
+    // textures/obstacles: like_arm — link 2's palette and marks (another seed): features SIFT can mistake for the arm's.
+    const TexturePalette& palette =
+        config_.obstacle_texture == ObstacleTexture::kLikeArm ? linkPalette(config_, 2) : kObstaclePalette;
+    obstacle_textures_.push_back(
+        renderer_->addTexture(generateTexture(tile, tile, seed, 0.006 * config_.texels_per_metre, palette)));
   }
   return obstacle_textures_[index];
 }

@@ -27,7 +27,7 @@ cv::Mat generateTexture(int width, int height, std::uint32_t seed, double featur
   cv::Mat coarse(std::max(2, height / 64), std::max(2, width / 64), CV_8UC3);
   for (int r = 0; r < coarse.rows; ++r) {
     for (int c = 0; c < coarse.cols; ++c) {
-      const int spread = palette.spread / 2;
+      const int spread = palette.base_spread >= 0 ? palette.base_spread : palette.spread / 2;
       cv::Vec3b& px = coarse.at<cv::Vec3b>(r, c);
       for (int k = 0; k < 3; ++k) px[k] = static_cast<unsigned char>(channel(k, spread));
     }

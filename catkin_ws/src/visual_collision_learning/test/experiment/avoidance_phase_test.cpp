@@ -43,10 +43,6 @@ ex::AvoidancePhase::Config avoidanceConfig(int trials) {
   c.goals.max_steps = 0;
   c.goals.goal_timeout = 600.0;
   c.goals.body_timeout = 1.0;
-  c.box_size = Eigen::Vector3d(0.08, 0.08, 0.15);
-  c.place = Eigen::Vector2d(0.85, 0.45);
-  c.along = 0.7;
-  c.gap = 0.005;
   c.clearance = 0.01;
   c.path_clearance = 0.002;
   c.line_step = 0.01;
@@ -290,7 +286,7 @@ TEST(AvoidancePhase, ADemoPostureInTheBoxOrAPlaceWithoutCrossingTrialsIsAConfigE
     ex::AvoidancePhase(c).run(confined.context);
     FAIL() << "no exception";
   } catch (const ConfigError& e) {
-    EXPECT_EQ(e.parameter(), "avoidance/place");
+    EXPECT_EQ(e.parameter(), "scene/test_box/place_b");
     EXPECT_NE(std::string(e.what()).find("leaves no crossing trials"), std::string::npos) << e.what();
   }
   EXPECT_TRUE(confined.reach.goals.empty());
@@ -307,10 +303,6 @@ std::map<std::string, std::vector<double>> avoidanceKeys() {
           {"max_steps", {0}},
           {"goal_timeout", {600}},
           {"body_timeout", {10}},
-          {"box_size", {0.08, 0.08, 0.15}},
-          {"place", {0.85, 0.45}},
-          {"along", {0.7}},
-          {"gap", {0.005}},
           {"clearance", {0.01}},
           {"path_clearance", {0.002}},
           {"line_step", {0.01}},
@@ -335,8 +327,7 @@ TEST(AvoidancePhase, TheFactoryReadsEveryKeyAndNamesAMissingOrBadOne) {
     }
   }
   const std::vector<std::pair<std::string, std::vector<double>>> bad = {
-      {"trials", {-3}},        {"box_size", {0.08, 0, 0.15}}, {"box_size", {0.08}},   {"place", {0.85, 1.2}},
-      {"along", {0}},          {"gap", {0.2}},                {"clearance", {-0.01}}, {"path_clearance", {0.02}},
+      {"trials", {-3}},        {"clearance", {-0.01}}, {"path_clearance", {0.02}},
       {"line_step", {0}},      {"grid_step", {0.5}},          {"margin", {-0.1}},     {"min_crossing", {0}}};
   for (const auto& [key, value] : bad) {
     ex::MapConfigSource c("/d/avoidance", avoidanceKeys());

@@ -80,9 +80,26 @@ TEST(BodyAcquisitionPhase, AMissingBodyIsWarnedAboutAndTheRunGoesOn) {
   Rig rig;
   rig.perception.missing = {4};
   ex::BodyAcquisitionPhase({3, 0.03, 0.05, 1.0}).run(rig.context);
-  ASSERT_EQ(rig.progress.warnings.size(), 1u);
+  ASSERT_EQ(rig.progress.warnings.size(), 2u);  // the probe, then the phase's summary
   EXPECT_NE(rig.progress.warnings[0].find("command 4"), std::string::npos);
+  EXPECT_NE(rig.progress.warnings[0].find("(body)"), std::string::npos) << rig.progress.warnings[0];
+  EXPECT_NE(rig.progress.warnings[1].find("1 of 3 probes"), std::string::npos) << rig.progress.warnings[1];
   EXPECT_EQ(rig.arm.sent.size(), 6u);
+  EXPECT_TRUE(rig.progress.reports.back().phase_done);
+}
+
+TEST(BodyAcquisitionPhase, ASilentDetectorStopsThePhaseNamingTheTopic) {
+  Rig rig;
+  for (std::uint32_t id = 2; id <= 40; id += 2) rig.perception.missing.push_back(id);  // every probe
+  try {
+    ex::BodyAcquisitionPhase({20, 0.03, 0.05, 1.0}).run(rig.context);
+    FAIL() << "no exception";
+  } catch (const ex::PortError& e) {
+    EXPECT_NE(std::string(e.what()).find("body observation (body)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("body detector"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(rig.arm.sent.size(), 2u * ex::BodyAcquisitionPhase::kMaxMissingBodies);
+  EXPECT_FALSE(rig.progress.reports.back().phase_done);
 }
 
 TEST(BodyAcquisitionPhase, OnARealArmWithoutSceneItAsksForAClearWorkspace) {
@@ -186,7 +203,8 @@ TEST(JacobianLearningPhase, ALostBodyIsWarnedAboutButASilentTrackerStopsThePhase
   rig.perception.grid.n2 = 2;
   rig.perception.missing = {2, 6};  // two probes apart: warned, the sweep goes on
   ex::JacobianLearningPhase(jacobianConfig(0, 0)).run(rig.context);
-  EXPECT_EQ(rig.progress.warnings.size(), 2u);
+  EXPECT_EQ(rig.progress.warnings.size(), 3u);  // two probes, then the phase's summary
+  EXPECT_NE(rig.progress.warnings.back().find("2 of 16 probes"), std::string::npos) << rig.progress.warnings.back();
   EXPECT_EQ(rig.arm.sent.size(), 4u * 8);
   Rig silent;
   silent.perception.grid = rig.perception.grid;
@@ -218,11 +236,6 @@ namespace {
 
 ex::CollisionLearningPhase::Config collisionConfig() {
   ex::CollisionLearningPhase::Config c;
-  c.box_size = Eigen::Vector3d(0.08, 0.08, 0.15);
-  c.place_a = Eigen::Vector2d(0.2, 0.25);
-  c.place_b = Eigen::Vector2d(0.85, 0.45);
-  c.along = 0.7;
-  c.gap = 0.005;
   c.episodes = 4;
   c.back_off = Eigen::Vector2d(0.05, 0.1);
   c.spread = 0.05;
@@ -265,6 +278,20 @@ TEST(CollisionLearningPhase, LearnsAtAThenTestsAtAAndBWithLearningOff) {
   EXPECT_TRUE(rig.progress.reports.back().phase_done);
 }
 
+TEST(CollisionLearningPhase, ASilentLearnerStopsThePhaseNamingTheTopic) {
+  Rig rig;
+  rig.perception.silent_learner = true;
+  try {
+    ex::CollisionLearningPhase(collisionConfig()).run(rig.context);
+    FAIL() << "no exception";
+  } catch (const ex::PortError& e) {
+    EXPECT_NE(std::string(e.what()).find("collision_state"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("collision learner"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(rig.perception.collisions_asked.size(), static_cast<std::size_t>(ex::CollisionLearningPhase::kMaxMissingVerdicts));
+  EXPECT_EQ(rig.progress.warnings.size(), static_cast<std::size_t>(ex::CollisionLearningPhase::kMaxMissingVerdicts));
+}
+
 TEST(CollisionLearningPhase, BoxBesideLink2StandsOnTheTableAtTheTouchPosture) {
   const ex::ObstaclePlacement box = ex::boxBesideLink2(visual_collision_learning::sim::SceneConfig(),
                                                        Eigen::Vector2d(0.0, M_PI / 2), 0.5, 0.01,
@@ -278,6 +305,24 @@ TEST(CollisionLearningPhase, BoxBesideLink2StandsOnTheTableAtTheTouchPosture) {
   EXPECT_THROW(ex::boxBesideLink2(visual_collision_learning::sim::SceneConfig(), Eigen::Vector2d(0, 1), 1.5, 0.01,
                                   Eigen::Vector3d(0.1, 0.1, 0.2), "b"),
                ConfigError);
+}
+
+TEST(CollisionLearningPhase, ATurnedTestBoxKeepsItsGapToTheNearestCorner) {
+  visual_collision_learning::sim::SceneConfig scene;
+  scene.test_box.size = Eigen::Vector3d(0.10, 0.04, 0.2);
+  scene.test_box.yaw = M_PI / 2;  // turned across the link: 0.10 of it now faces the link
+  scene.test_box.along = 0.5;
+  scene.test_box.gap = 0.01;
+  const ex::ObstaclePlacement box = ex::testBoxAt(scene, Eigen::Vector2d(0.0, M_PI / 2), "b");
+  // As above, but 0.05 (half of 0.10) off the link's side instead of half of 0.04.
+  EXPECT_NEAR(box.position.x(), 0.3 - (0.025 + 0.01 + 0.05), 1e-12);
+  EXPECT_NEAR(box.position.y(), 0.125, 1e-12);
+  EXPECT_NEAR(box.yaw, M_PI, 1e-12);
+  EXPECT_EQ(box.size, scene.test_box.size);
+  scene.test_box.yaw = M_PI / 6;  // 0.5 * (0.10 sin 30 + 0.04 cos 30) across
+  const ex::ObstaclePlacement slanted = ex::testBoxAt(scene, Eigen::Vector2d(0.0, M_PI / 2), "b");
+  EXPECT_NEAR(slanted.position.x(), 0.3 - (0.025 + 0.01 + 0.5 * (0.05 + 0.04 * std::cos(M_PI / 6))), 1e-12);
+  EXPECT_THROW(ex::boxBesideLink2(scene, Eigen::Vector2d(0, 1), 0.5, 0.01, scene.test_box.size, "b", 2.0), ConfigError);
 }
 
 namespace {

@@ -1,12 +1,14 @@
 #!/usr/bin/python3
 """Broken scene parameters make the Simulator's load fail with a message naming the parameter, while the
 manager keeps running and still loads a good simulator afterwards."""
+import glob
+import os
 import unittest
 
 import rospy
 import rosparam
 import rostest
-from nodelet.srv import NodeletList, NodeletLoad
+from nodelet.srv import NodeletList, NodeletLoad, NodeletUnload
 
 MANAGER = '/vcl_manager'
 
@@ -20,6 +22,12 @@ CASES = [
     ('zero_obstacle', {'obstacles': [{'name': 'flat', 'position': [0.5, 0.5, 0.0], 'size': [0.1, 0.0, 0.1]}]},
      'obstacles[0].size[1]'),
     ('wrong_type', {'camera/width': 'wide'}, 'camera/width'),
+    ('bad_texture', {'textures/arm': 'shiny'}, 'textures/arm'),
+    ('bad_obstacle_texture', {'textures/obstacles': 'glass'}, 'textures/obstacles'),
+    ('test_box_turned_too_far', {'test_box/yaw': 3.0}, 'test_box.yaw'),
+    ('test_box_flat', {'test_box/size': [0.08, 0.08, 0.0]}, 'test_box.size[2]'),
+    ('test_box_place_outside', {'test_box/place_b': [0.5, 1.5]}, 'test_box.place_b[1]'),
+    ('test_box_unknown_key', {'test_box/hieght': 0.1}, 'hieght'),
 ]
 
 
@@ -30,12 +38,13 @@ class BadParamsTest(unittest.TestCase):
         rospy.wait_for_service(MANAGER + '/load_nodelet', 30)
         cls.load = rospy.ServiceProxy(MANAGER + '/load_nodelet', NodeletLoad)
         cls.list = rospy.ServiceProxy(MANAGER + '/list', NodeletList)
+        cls.unload = rospy.ServiceProxy(MANAGER + '/unload_nodelet', NodeletUnload)
         scene_file = rospy.get_param('~default_scene')
         cls.scene = rosparam.load_file(scene_file)[0][0]
 
-    def load_with(self, name, overrides):
+    def load_with(self, name, overrides, scene=None):
         ns = '/' + name
-        rospy.set_param(ns, self.scene)
+        rospy.set_param(ns, self.scene if scene is None else scene)
         for key, value in overrides.items():
             rospy.set_param(ns + '/' + key, value)
         try:
@@ -52,6 +61,16 @@ class BadParamsTest(unittest.TestCase):
             self.assertNotIn('/' + name, names)
         self.assertTrue(self.load_with('good_simulator', {}), 'a valid scene did not load after the failures')
         self.assertIn('/good_simulator', self.list().nodelets)
+
+    def test_every_shipped_scene_loads(self):
+        # make eval runs all of config/scenes/: each must pass the simulator's validation (camera sees the arm, the
+        # test box fits, every key known) before a run of minutes finds out.
+        scenes = sorted(glob.glob(os.path.join(os.path.dirname(rospy.get_param('~default_scene')), '*.yaml')))
+        self.assertGreaterEqual(len(scenes), 6, scenes)
+        for path in scenes:
+            name = 'scene_' + os.path.splitext(os.path.basename(path))[0]
+            self.assertTrue(self.load_with(name, {}, rosparam.load_file(path)[0][0]), '%s did not load' % path)
+            self.assertTrue(self.unload(name='/' + name).success, name)
 
     def test_error_names_the_parameter(self):
         # The nodelet logs the ConfigError/ParamError text at FATAL level; read it back from /rosout (rostest

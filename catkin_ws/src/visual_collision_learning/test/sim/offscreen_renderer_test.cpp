@@ -404,3 +404,50 @@ TEST(OffscreenRenderer, PixelNoiseIsSeeded) {
   EXPECT_EQ(cv::norm(fa2.left_rgb, fb2.left_rgb, cv::NORM_INF), 0.0);
   EXPECT_GT(cv::norm(fa2.left_rgb, fa.left_rgb, cv::NORM_L1), 0.0);
 }
+
+namespace {
+
+/// SIFT keypoints (OpenCV's defaults) whose pixel carries `label`, in the left image of `config`'s start posture.
+int keypointsOn(const SceneConfig& config, int label) {
+  Simulator sim(config);
+  StereoFrame frame;
+  sim.render(frame);
+  cv::Mat gray;
+  cv::cvtColor(frame.left_rgb, gray, cv::COLOR_RGB2GRAY);
+  std::vector<cv::KeyPoint> keypoints;
+  cv::SIFT::create()->detect(gray, keypoints);
+  int on = 0;
+  for (const cv::KeyPoint& k : keypoints) {
+    const cv::Point p(static_cast<int>(std::lround(k.pt.x)), static_cast<int>(std::lround(k.pt.y)));
+    if (p.x >= 0 && p.y >= 0 && p.x < gray.cols && p.y < gray.rows) on += frame.labels.at<std::uint8_t>(p) == label;
+  }
+  return on;
+}
+
+}  // namespace
+
+TEST(OffscreenRenderer, SparseArmTextureGivesAFewKeypointsALink) {
+  SceneConfig config = knownScene();
+  const int dense = keypointsOn(config, kLabelLink2);
+  config.arm_texture = visual_collision_learning::sim::ArmTexture::kSparse;
+  const int sparse = keypointsOn(config, kLabelLink2);
+  RecordProperty("keypoints_dense", dense);
+  RecordProperty("keypoints_sparse", sparse);
+  // A real arm's plastic: tens of keypoints (the paper's hand had ~30), not the confetti's hundreds.
+  EXPECT_GE(sparse, 8) << "dense " << dense;
+  EXPECT_LE(sparse, 80) << "dense " << dense;
+  EXPECT_GT(dense, 3 * sparse);
+}
+
+TEST(OffscreenRenderer, AnObstacleLikeTheArmWearsLink2sColours) {
+  SceneConfig config = knownScene();
+  config.obstacle_texture = visual_collision_learning::sim::ObstacleTexture::kLikeArm;
+  Simulator sim(config);
+  StereoFrame frame;
+  sim.render(frame);
+  const cv::Mat on_box = frame.labels == kLabelObstacleBase;
+  ASSERT_GT(cv::countNonZero(on_box), 100);
+  const cv::Scalar box = cv::mean(frame.left_rgb, on_box);
+  const cv::Scalar link2 = cv::mean(frame.left_rgb, frame.labels == kLabelLink2);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(box[k], link2[k], 25.0) << "channel " << k;
+}

@@ -328,3 +328,16 @@ TEST(PinholeCamera, InImageBounds) {
   EXPECT_FALSE(c.inImage(Eigen::Vector3d(10.0, 10.0, -1.0)));  // behind the camera
   EXPECT_FALSE(c.inImage(Eigen::Vector3d(10.0, 10.0, 5.0)));   // at the far clip
 }
+
+TEST(SceneConfig, RejectsABadTestBox) {
+  expectRejected([](SceneConfig& c) { c.test_box.size[2] = 0.0; }, "test_box.size[2]");
+  expectRejected([](SceneConfig& c) { c.test_box.size[0] = kNaN; }, "test_box.size[0]");
+  expectRejected([](SceneConfig& c) { c.test_box.yaw = 2.0; }, "test_box.yaw");
+  expectRejected([](SceneConfig& c) { c.test_box.yaw = kInf; }, "test_box.yaw");
+  expectRejected([](SceneConfig& c) { c.test_box.place_a[1] = 1.2; }, "test_box.place_a[1]");
+  expectRejected([](SceneConfig& c) { c.test_box.place_b[0] = kNaN; }, "test_box.place_b[0]");
+  expectRejected([](SceneConfig& c) { c.test_box.along = 0.0; }, "test_box.along");
+  expectRejected([](SceneConfig& c) { c.test_box.along = 1.5; }, "test_box.along");
+  expectRejected([](SceneConfig& c) { c.test_box.gap = -0.001; }, "test_box.gap");
+  expectRejected([](SceneConfig& c) { c.test_box.gap = 0.1; }, "test_box.gap");
+}

@@ -59,12 +59,33 @@ struct BackgroundConfig {
   double z = -0.06;       ///< height of the plane [m], below the arm
 };
 
+/// How the arm's links are textured: `kConfetti`, dense marks all over (hundreds of SIFT keypoints per link), or
+/// `kSparse`, a nearly plain surface with a few marks, as a real arm's plastic or metal (the paper's hand: ~30).
+enum class ArmTexture { kConfetti, kSparse };
+/// The obstacles' own warm palette, or `kLikeArm`: link 2's palette and marks, an obstacle SIFT can mistake for the arm.
+enum class ObstacleTexture { kOwn, kLikeArm };
+
+/// The box the experiment driver stands beside link 2 (collision learning at place A, then B; avoidance at B).
+/// Part of the scene so that config/experiment.yaml holds no value that depends on the scene; the simulator itself
+/// ignores it. Places are postures given as fractions of each joint's range, so that they suit every arm.
+struct TestBoxConfig {
+  Eigen::Vector3d size{0.08, 0.08, 0.15};  ///< edge lengths [m]: along link 2, across it, height
+  double yaw = 0.0;                        ///< about z, from link 2's direction at the touch posture [rad], |yaw| <= pi/2
+  Eigen::Vector2d place_a{0.20, 0.25};     ///< the posture at which link 2 touches the box at A, fractions in [0, 1]
+  Eigen::Vector2d place_b{0.85, 0.45};     ///< never seen while learning
+  double along = 0.7;                      ///< the box's centre along link 2, fraction of its length, (0, 1]
+  double gap = 0.005;                      ///< between link 2 and the box's nearest point at the touch posture [m]
+};
+
 /// Everything that defines a simulated scene. Defaults follow the paper's setting.
 struct SceneConfig {
   ArmConfig arm;
   CameraConfig camera;
   BackgroundConfig background;
-  std::vector<Box> obstacles;
+  std::vector<Box> obstacles;  ///< the scene's own: they stay while the driver places and removes its test box
+  TestBoxConfig test_box;
+  ArmTexture arm_texture = ArmTexture::kConfetti;
+  ObstacleTexture obstacle_texture = ObstacleTexture::kOwn;
   double max_substep = 0.00872664626;  ///< largest joint sub-step checked for collision [rad] (0.5 deg)
   bool stop_at_contact = false;  ///< false: a blocked command leaves the arm where it was (paper Eq. 6)
   double pixel_noise_stddev = 0.0;  ///< Gaussian pixel noise [intensity levels of 255], 0 = off

@@ -15,6 +15,7 @@ struct TexturePalette {
   cv::Vec3b base;    ///< RGB
   int spread = 60;   ///< per-channel colour variation of the marks
   double density = 1.0;  ///< marks per (feature scale)^2 area, relative
+  int base_spread = -1;  ///< colour variation of the smooth base under the marks; < 0: spread / 2
 };
 
 /// A rich, deterministic RGB texture (blobs, bars, rings and triangles on a smooth base) of the given size:

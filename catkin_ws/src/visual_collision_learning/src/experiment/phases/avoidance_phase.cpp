@@ -20,18 +20,6 @@ namespace experiment {
 std::unique_ptr<Phase> makeAvoidancePhase(ConfigSource& config) {
   AvoidancePhase::Config c;
   c.goals = readReachingConfig(config);
-  const std::vector<double> size = config.numbers("box_size", 3);
-  c.box_size = Eigen::Vector3d(size[0], size[1], size[2]);
-  if (!(c.box_size.minCoeff() > 0)) throw ConfigError(config.fullName("box_size"), "must be > 0 m on every axis");
-  const std::vector<double> place = config.numbers("place", 2);
-  c.place = Eigen::Vector2d(place[0], place[1]);
-  if (!(c.place.minCoeff() >= 0 && c.place.maxCoeff() <= 1)) {
-    throw ConfigError(config.fullName("place"), "fractions of the joint range must be in [0, 1]");
-  }
-  c.along = config.number("along");
-  if (!(c.along > 0 && c.along <= 1)) throw ConfigError(config.fullName("along"), mustBe("in (0, 1]", c.along));
-  c.gap = config.number("gap");
-  if (!(c.gap >= 0 && c.gap < 0.1)) throw ConfigError(config.fullName("gap"), mustBe("in [0, 0.1) m", c.gap));
   c.clearance = config.number("clearance");
   if (!(c.clearance >= 0 && c.clearance < 0.1)) {
     throw ConfigError(config.fullName("clearance"), mustBe("in [0, 0.1) m", c.clearance));
@@ -176,8 +164,8 @@ void AvoidancePhase::run(PhaseContext& context) {
   const JointLimits limits = context.arm.jointLimits();
   if (goals_config.trials > 0) checkSeparationFits(limits, goals_config);
   std::mt19937 rng(context.seed * 2654435761u + 307u);
-  const ObstaclePlacement box = boxBesideLink2(context.scene->description(), postureAtFraction(limits, config_.place),
-                                               config_.along, config_.gap, config_.box_size, "box_avoidance");
+  const Eigen::Vector2d place = context.scene->description().test_box.place_b;  // collision_learning's place B
+  const ObstaclePlacement box = testBoxAt(context.scene->description(), postureAtFraction(limits, place), "box_avoidance");
   CrossingMap map(context.scene->description(), box, limits, config_);
 
   const Eigen::Vector2d demo_start = postureAtFraction(limits, goals_config.demo_start);
@@ -186,7 +174,7 @@ void AvoidancePhase::run(PhaseContext& context) {
     if (!map.clear(q)) {
       char problem[200];
       std::snprintf(problem, sizeof(problem), "%s is %.4f m from the box at place (%.2f, %.2f), need %.4f m",
-                    posture(q).c_str(), map.distance(q), config_.place[0], config_.place[1], config_.clearance);
+                    posture(q).c_str(), map.distance(q), place[0], place[1], config_.clearance);
       throw ConfigError(std::string("avoidance/") + key, problem);
     }
   }
@@ -196,7 +184,7 @@ void AvoidancePhase::run(PhaseContext& context) {
   if (!demo_connected) context.progress.warn("avoidance: the box cuts the demo's target off from its start");
   char line[300];
   std::snprintf(line, sizeof(line), "[avoidance] box at (%.3f, %.3f) m, place (%.2f, %.2f); %.3f rad of the demo's "
-                "straight path runs through it", box.position.x(), box.position.y(), config_.place[0], config_.place[1],
+                "straight path runs through it", box.position.x(), box.position.y(), place[0], place[1],
                 map.lengthInside(demo_start, demo_target));
   context.progress.info(line);
 
@@ -218,8 +206,8 @@ void AvoidancePhase::run(PhaseContext& context) {
       char problem[300];
       std::snprintf(problem, sizeof(problem), "the box at place (%.2f, %.2f) leaves no crossing trials: %zu of %d "
                     "in %d draws had start and target clear of it, a straight path through it and a way round it",
-                    config_.place[0], config_.place[1], goals.size() - 1, goals_config.trials, max_attempts);
-      throw ConfigError("avoidance/place", problem);
+                    place[0], place[1], goals.size() - 1, goals_config.trials, max_attempts);
+      throw ConfigError("scene/test_box/place_b", problem);
     }
     const auto [target, start] = drawTrialPostures(rng, limits, goals_config);
     // Cheapest test first: two distances, then the line, then a look-up in the labelled grid.
@@ -228,7 +216,8 @@ void AvoidancePhase::run(PhaseContext& context) {
     }
     const std::optional<Eigen::Vector2d> target_px = observeTargetPixel(context, target, goals_config.body_timeout);
     if (!target_px) {
-      context.progress.warn("avoidance: no tracked body at target posture " + posture(target) + "; drawing another");
+      context.progress.warn("avoidance: no tracked body (body/tracked) at target posture " + posture(target) +
+                            " within " + std::to_string(goals_config.body_timeout) + " s; drawing another");
       if (++missing_in_a_row >= ReachingPhase::kMaxMissingBodies) {
         throw PortError("no tracked body (body/tracked) at " + std::to_string(missing_in_a_row) +
                         " target postures in a row: is the body tracker running with a model?");

@@ -23,18 +23,6 @@ std::unique_ptr<Phase> makeCollisionLearningPhase(ConfigSource& config) {
     }
     return r;
   };
-  const std::vector<double> size = config.numbers("box_size", 3);
-  c.box_size = Eigen::Vector3d(size[0], size[1], size[2]);
-  if (!(c.box_size.minCoeff() > 0)) throw ConfigError(config.fullName("box_size"), "must be > 0 m on every axis");
-  c.place_a = vec2("place_a");
-  c.place_b = vec2("place_b");
-  for (const auto& [key, f] : {std::make_pair("place_a", c.place_a), std::make_pair("place_b", c.place_b)}) {
-    if (!(f.minCoeff() >= 0 && f.maxCoeff() <= 1)) throw ConfigError(config.fullName(key), "fractions of the joint range must be in [0, 1]");
-  }
-  c.along = config.number("along");
-  if (!(c.along > 0 && c.along <= 1)) throw ConfigError(config.fullName("along"), mustBe("in (0, 1]", c.along));
-  c.gap = config.number("gap");
-  if (!(c.gap >= 0 && c.gap < 0.1)) throw ConfigError(config.fullName("gap"), mustBe("in [0, 0.1) m", c.gap));
   c.episodes = config.integer("episodes", 0, 100000);
   c.back_off = range("back_off", 1.0);
   c.spread = config.number("spread");
@@ -67,9 +55,8 @@ ArmStep CollisionLearningPhase::send(PhaseContext& context, const Eigen::Vector2
 
 void CollisionLearningPhase::observe(PhaseContext& context, const ArmStep& step, const std::string& set) {
   auto wait = [this, &context, set, id = step.id]() {
-    if (!context.perception.collision(id, config_.timeout)) {
-      context.progress.warn(set + ": no collision_state for command " + std::to_string(id));
-    }
+    missing_->record(context.progress, id, context.perception.collision(id, config_.timeout).has_value(),
+                     config_.timeout);
     ++progress_.index;
     progress_.probe_set = set;
     progress_.probe_id = id;
@@ -137,19 +124,22 @@ void CollisionLearningPhase::place(PhaseContext& context, const Eigen::Vector2d&
     return;
   }
   context.scene->setObstacles(
-      {boxBesideLink2(context.scene->description(), touch, config_.along, config_.gap, config_.box_size, name)});
+      {testBoxAt(context.scene->description(), touch, name)});
 }
 
 void CollisionLearningPhase::run(PhaseContext& context) {
   limits_ = context.arm.jointLimits();
   rng_.seed(context.seed * 2654435761u + 101u);
-  const Eigen::Vector2d a = postureAtFraction(limits_, config_.place_a), b = postureAtFraction(limits_, config_.place_b);
+  const sim::TestBoxConfig box = context.scene ? context.scene->description().test_box : sim::TestBoxConfig{};
+  const Eigen::Vector2d a = postureAtFraction(limits_, box.place_a), b = postureAtFraction(limits_, box.place_b);
   const auto total = static_cast<std::uint32_t>(2 * config_.test_images);
   progress_ = Progress{"collision_learning", "collision_learning", 0, total, 0, false};
+  missing_ = std::make_unique<MissingObservations>("collision_learning", "verdict (collision_state)",
+                                                   "the collision learner running", kMaxMissingVerdicts);
   context.progress.report(progress_);
   if (context.scene) {
-    const ObstaclePlacement pa = boxBesideLink2(context.scene->description(), a, config_.along, config_.gap, config_.box_size, "box_a");
-    const ObstaclePlacement pb = boxBesideLink2(context.scene->description(), b, config_.along, config_.gap, config_.box_size, "box_b");
+    const ObstaclePlacement pa = testBoxAt(context.scene->description(), a, "box_a");
+    const ObstaclePlacement pb = testBoxAt(context.scene->description(), b, "box_b");
     char line[200];
     std::snprintf(line, sizeof(line), "[collision_learning] box at A (%.3f, %.3f) m, at B (%.3f, %.3f) m: %.3f m apart",
                   pa.position.x(), pa.position.y(), pb.position.x(), pb.position.y(), (pa.position - pb.position).norm());
@@ -171,6 +161,7 @@ void CollisionLearningPhase::run(PhaseContext& context) {
   place(context, b, "box_b");
   testSet(context, b, "collision_test_b");
   clearWorkspace(context);
+  missing_->summarise(context.progress);
   progress_.probe_set = "collision_learning";
   progress_.probe_id = 0;
   progress_.phase_done = true;

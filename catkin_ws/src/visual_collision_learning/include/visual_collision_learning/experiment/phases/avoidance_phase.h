@@ -33,10 +33,6 @@ class AvoidancePhase : public Phase {
 
   struct Config {
     ReachingPhase::Config goals;                         ///< the keys shared with reaching
-    Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  ///< [m], > 0
-    Eigen::Vector2d place = Eigen::Vector2d::Zero();     ///< touch posture, fractions of the joint range, [0, 1]
-    double along = 0;           ///< where along link 2 the box stands, fraction of its length, (0, 1]
-    double gap = 0;             ///< [m] between link 2 and the box at the touch posture, [0, 0.1)
     double clearance = 0;       ///< start and target at least this far from the box [m], [0, 0.1)
     double path_clearance = 0;  ///< a cell of the detour search is free this far from the box [m], [0, clearance]
     double line_step = 0;       ///< the straight joint path is checked every this [rad], (0, 0.1]
@@ -53,8 +49,8 @@ class AvoidancePhase : public Phase {
   Config config_;
 };
 
-/// Reads reaching's keys (readReachingConfig) and box_size, place, along, gap, clearance, path_clearance,
-/// line_step, min_crossing, grid_step (all required). @throws ConfigError naming the key.
+/// Reads reaching's keys (readReachingConfig) and clearance, path_clearance, line_step, min_crossing, grid_step
+/// (all required). The box is the scene's test box at its place B (scene.test_box), as collision_learning's. @throws ConfigError naming the key.
 std::unique_ptr<Phase> makeAvoidancePhase(ConfigSource& config);
 
 }  // namespace experiment

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "visual_collision_learning/experiment/missing_observations.h"
 #include "visual_collision_learning/experiment/observation_window.h"
 #include "visual_collision_learning/experiment/phase.h"
 
@@ -17,16 +18,14 @@ namespace experiment {
 /// same at place B, never seen while learning ("collision_test_b"): `test_approaches` approaches that end
 /// in contact, then postures near the box, up to `test_images` images per place.
 ///
-/// Places are postures given as fractions of the arm's joint range (the box touches link 2 there), so
-/// that every arm gets sensible places; the scene port turns them into box poses.
+/// The box, its places A and B (postures given as fractions of the arm's joint range: the box touches link 2
+/// there, so that every arm gets sensible places) and its size are the scene's (scene.test_box); the scene port
+/// turns them into box poses. Without a scene (a real arm) the defaults of sim::TestBoxConfig give the places.
 class CollisionLearningPhase : public Phase {
  public:
+  /// This many commands in a row without the learner's verdict end the phase with a PortError: the learner is gone.
+  static constexpr int kMaxMissingVerdicts = 5;
   struct Config {
-    Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  ///< [m]
-    Eigen::Vector2d place_a = Eigen::Vector2d::Zero();   ///< touch posture, fractions of the joint range
-    Eigen::Vector2d place_b = Eigen::Vector2d::Zero();
-    double along = 0;             ///< where along link 2 the box stands, fraction of its length
-    double gap = 0;               ///< [m] between link 2 and the box at the touch posture
     int episodes = 0;             ///< learning approaches
     Eigen::Vector2d back_off = Eigen::Vector2d::Zero();  ///< [min, max] q2 back-off of an approach's start [rad]
     double spread = 0;            ///< q1 of an approach's start: touch posture +- spread [rad]
@@ -59,6 +58,7 @@ class CollisionLearningPhase : public Phase {
   Progress progress_;
   /// The test sets are open loop: commands go ahead of the learner's verdicts (nullptr while learning).
   std::unique_ptr<ObservationWindow> window_;
+  std::unique_ptr<MissingObservations> missing_;
 };
 
 /// Reads every Config field (all required; names as the fields). @throws ConfigError naming the key.
