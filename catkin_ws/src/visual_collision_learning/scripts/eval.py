@@ -51,6 +51,7 @@ COLUMNS = [('body_on_link', 'body on link', 'rate'), ('tracked_spread_mm', 'trac
            ('collision_fpr_b', 'FPR B', 'rate'), ('reaching_success', 'reaching', 'rate'),
            ('avoidance_success', 'avoidance', 'rate')]
 ANSI = re.compile(r'\x1b\[[0-9;]*m|^\[ *[A-Z]+\] \[[0-9.]+\]: ')  # colours and rosconsole's "[ INFO] [stamp]: "
+STAMP = re.compile(r'^(?:\x1b\[[0-9;]*m)?\[ *[A-Z]+\] \[([0-9]+\.[0-9]+)\]: ')
 PHASE_LINE = re.compile(r'\[(body_acquisition|jacobian_learning|collision_learning|reaching|avoidance|evaluator)\]'
                         r'|(reaching|avoidance) [0-9]+/')
 
@@ -126,6 +127,26 @@ class Run:
         except OSError:
             return ''
         return lines[-1][-160:] if lines else '(starting)'
+
+    def judge_saved(self):
+        """The status of a run made earlier (--summarize-only): from its metrics.json and run.log alone."""
+        self.proc = None
+        stamps = []  # the run's span from its log's rosconsole stamps
+        try:
+            with open(os.path.join(self.dir, 'run.log'), errors='replace') as f:
+                stamps = [float(m.group(1)) for m in (STAMP.search(l) for l in f) if m]
+        except OSError:
+            pass
+        if stamps:
+            self.started, self.ended = stamps[0], stamps[-1]
+        path = os.path.join(self.dir, 'metrics.json')
+        try:
+            with open(path) as f:
+                aborted = json.load(f).get('aborted')
+        except (OSError, ValueError) as e:
+            self.status = 'failed: no readable metrics.json (%s)' % e
+            return
+        self.status = 'aborted: %s' % (self.abort_reason() or 'see run.log') if aborted else 'ok'
 
     def poll(self):
         """True when the run is over (status set)."""
@@ -247,6 +268,8 @@ def parse_args():
     p.add_argument('--port', type=int, default=11711, help='the first run\'s master port; the others follow')
     p.add_argument('--timeout', type=float, default=3600.0, help='a run that has not ended by then fails [s]')
     p.add_argument('--config', default='', help='another experiment.yaml (default: the package\'s)')
+    p.add_argument('--summarize-only', action='store_true',
+                   help='run nothing: write the summary from the runs already in --results')
     args = p.parse_args()
     scenes = [s for s in args.scenes.split(',') if s] or sorted(glob.glob(os.path.join(PKG_DIR, 'config', 'scenes',
                                                                                          '*.yaml')))
@@ -286,6 +309,12 @@ def main():
                 port += 2
             runs.append(Run(scene, seed, results, port, args.timeout))
             port += 2
+    if args.summarize_only:
+        for r in runs:
+            r.judge_saved()
+        write_summary(results, runs, args, time.time())
+        print(open(os.path.join(results, 'summary.md')).read(), flush=True)
+        return 0
     print('[eval] %d runs (%d scenes x %d seeds), %d at a time, into %s' %
           (len(runs), len(args.scene_files), len(args.seeds), args.jobs, results), flush=True)
     started = time.time()

@@ -105,7 +105,7 @@ void BodyDetectorNodelet::onInit() {
   compare_pub_ = pnh.advertise<BodyObservation>("compare", 20);
   matches_pub_ = pnh.advertise<FeatureMatches>("matches", 20);
   debug_pub_ = pnh.advertise<sensor_msgs::Image>("debug_image", 2);
-  features_sub_ = nh.subscribe<FeatureFrame>("features", 10, [this](const FeatureFrameConstPtr& msg) {
+  features_sub_ = nh.subscribe<FeatureFrame>("features", 30, [this](const FeatureFrameConstPtr& msg) {
     auto frame = std::make_shared<Frame>();
     frame->msg = msg;
     try {
@@ -145,7 +145,7 @@ void BodyDetectorNodelet::onInit() {
 }
 
 void BodyDetectorNodelet::process() {
-  for (const auto& d : pairer_->takeDropped()) NODELET_DEBUG("step %u not paired: %s", d.step.id, d.reason.c_str());
+  for (const auto& d : pairer_->takeDropped()) NODELET_WARN_THROTTLE(1.0, "step %u not paired: %s", d.step.id, d.reason.c_str());
   for (const auto& pair : pairer_->takePairs()) {
     // Only small commands are body probes; repositioning moves change the view too much.
     if (!detector_->isProbe(pair.step)) continue;

@@ -98,7 +98,7 @@ void BodyTrackerNodelet::onInit() {
         }
       });
   tracked_pub_ = nh.advertise<BodyObservation>("body/tracked", 50);
-  features_sub_ = nh.subscribe<FeatureFrame>("features", 10, [this](const FeatureFrameConstPtr& msg) {
+  features_sub_ = nh.subscribe<FeatureFrame>("features", 30, [this](const FeatureFrameConstPtr& msg) {
     auto frame = std::make_shared<Frame>();
     frame->header = msg->header;
     try {
