@@ -15,7 +15,6 @@
 #include <ros/ros.h>
 
 #include <chrono>
-#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -144,9 +143,7 @@ void BodyTrackerNodelet::buildModel() {
     model.setImageSize(camera_size_);
     if (!model_path_.empty()) {
       try {
-        const std::filesystem::path parent = std::filesystem::path(model_path_).parent_path();
-        if (!parent.empty()) std::filesystem::create_directories(parent);  // a fresh results_dir/models
-        model.save(model_path_);
+        saveBodyModel(model, model_path_);
       } catch (const std::exception& e) {
         NODELET_ERROR("cannot save the body model: %s", e.what());
       }

@@ -1,8 +1,15 @@
 #include "body_tracking_conversions.h"
 
 #include <cmath>
+#include <filesystem>
 
 namespace visual_collision_learning {
+
+void saveBodyModel(const vision::BodyModel& model, const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+  model.save(path);
+}
 
 vision::BodyLocalizationParams readBodyLocalizationParams(ParamReader p) {
   vision::BodyLocalizationParams l;

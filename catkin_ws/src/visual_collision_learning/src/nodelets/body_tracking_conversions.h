@@ -8,6 +8,10 @@
 
 namespace visual_collision_learning {
 
+/// The model to `path` (vision::BodyModel::save, atomic), making the folder first (a fresh results_dir/models), as
+/// savePlanner does. @throws std::runtime_error naming the file.
+void saveBodyModel(const vision::BodyModel& model, const std::string& path);
+
 /// The `localization` section of the body tracker's parameters (absent keys keep the defaults).
 /// @throws ParamError or ConfigError naming the parameter.
 vision::BodyLocalizationParams readBodyLocalizationParams(ParamReader p);
