@@ -51,6 +51,7 @@ class BodyDetectorNodelet : public nodelet::Nodelet {
   // Processing state
   std::mutex mutex_;
   std::unique_ptr<vision::CommandFramePairer<Frame>> pairer_;
+  ros::SteadyTimer reorder_timer_;
   std::unique_ptr<vision::BodyProbeDetector> detector_;  // the configured matcher, and others measured beside it
   std::unique_ptr<vision::NoiseFeatureCollector> noise_;
   std::map<std::int64_t, sensor_msgs::ImageConstPtr> images_;  // for the debug image only
@@ -123,6 +124,13 @@ void BodyDetectorNodelet::onInit() {
     pairer_->addStep(toStepInfo(*msg));
     process();
   }));
+  // A step that waits for the one before it (out of order in transit) is let go by time, even with nothing arriving.
+  reorder_timer_ = nh.createSteadyTimer(ros::WallDuration(0.1), [this](const ros::SteadyTimerEvent&) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (pairer_->pending() == 0) return;
+    pairer_->poll();
+    process();
+  });
   // The noise store is written once per phase (and when unloaded), not after every body.
   status_sub_ = nh.subscribe<ExperimentStatus>("experiment/status", 1000, [this](const ExperimentStatusConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);

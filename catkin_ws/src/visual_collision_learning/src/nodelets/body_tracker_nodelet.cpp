@@ -48,6 +48,7 @@ class BodyTrackerNodelet : public nodelet::Nodelet {
   std::unique_ptr<vision::BodyModelLearner> learner_;
   std::optional<vision::BodyTracker> tracker_;  // empty until a model is learnt or loaded
   std::unique_ptr<vision::CommandFramePairer<Frame>> pairer_;
+  ros::SteadyTimer reorder_timer_;
   // Training: a body cluster waits for its frame's features (or they for it), joined by stamp.
   std::unique_ptr<KeyedJoin<std::int64_t, FramePtr, BodyObservationConstPtr>> training_;
 };
@@ -120,6 +121,13 @@ void BodyTrackerNodelet::onInit() {
     pairer_->addStep(toStepInfo(*msg));
     track();
   }));
+  // A step that waits for the one before it (out of order in transit) is let go by time, even with nothing arriving.
+  reorder_timer_ = nh.createSteadyTimer(ros::WallDuration(0.1), [this](const ros::SteadyTimerEvent&) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (pairer_->pending() == 0) return;
+    pairer_->poll();
+    track();
+  });
   body_sub_ = nh.subscribe<BodyObservation>("body", 50, refusingBad<BodyObservation>(getName(), "body", [this](const BodyObservationConstPtr& msg) {
     if (!msg->found) return;
     std::lock_guard<std::mutex> lock(mutex_);

@@ -19,8 +19,10 @@
 #include <ros/ros.h>
 #include <std_srvs/SetBool.h>
 
+#include <filesystem>
 #include <memory>
 #include <mutex>
+#include <system_error>
 
 namespace visual_collision_learning {
 class CollisionLearnerNodelet : public nodelet::Nodelet {
@@ -41,6 +43,7 @@ class CollisionLearnerNodelet : public nodelet::Nodelet {
   // Subscriptions, service and publications
   ros::Subscriber features_sub_, step_sub_, body_sub_, cluster_sub_, grid_sub_;
   ros::ServiceServer set_learning_srv_;
+  ros::SteadyTimer reorder_timer_;
   ros::Publisher state_pub_;
   // Processing state
   std::mutex mutex_;
@@ -48,6 +51,10 @@ class CollisionLearnerNodelet : public nodelet::Nodelet {
   std::unique_ptr<collision::CollisionLearner> learner_;
   std::unique_ptr<collision::StepAssembler<Frame>> assembler_;
   std::string noise_store_path_, memory_path_;
+  // What the noise store file was when last read (size, mtime): an unchanged file is not read again. A soak
+  // switches learning on hundreds of times; re-parsing a 10 MB file each time only churned the heap.
+  std::uintmax_t noise_store_size_ = 0;
+  std::filesystem::file_time_type noise_store_mtime_{};
   bool memory_dirty_ = false;
   std::unique_ptr<LearningSwitches> switches_;
   std::unique_ptr<LiveParams<CollisionLearnerLiveConfig>> live_;  // switch scale, recogniser thresholds
@@ -118,6 +125,13 @@ void CollisionLearnerNodelet::onInit() {
     assembler_->addStep(toStepInfo(*m));
     process();
   }));
+  // A step that waits for the one before it (out of order in transit) is let go by time, even with nothing arriving.
+  reorder_timer_ = nh.createSteadyTimer(ros::WallDuration(0.1), [this](const ros::SteadyTimerEvent&) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (assembler_->pendingSteps() == 0) return;
+    assembler_->poll();
+    process();
+  });
   body_sub_ = nh.subscribe<BodyObservation>(body_topic, 50, refusingBad<BodyObservation>(getName(), body_topic, [this](const BodyObservationConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     assembler_->addBody(toBodyReading(*m));
@@ -145,11 +159,22 @@ bool CollisionLearnerNodelet::onSetLearning(std_srvs::SetBool::Request& request,
 
 std::string CollisionLearnerNodelet::setLearning(bool on) {
   if (on && !noise_store_path_.empty()) {
-    // The noise store is body acquisition's output: read it when learning starts, not at load.
-    try {
-      learner_->setNoiseStore(std::make_shared<vision::NoiseFeatureStore>(vision::NoiseFeatureStore::load(noise_store_path_)));
-    } catch (const std::exception& e) {
-      NODELET_WARN("%s: learning without the noise filter", e.what());
+    // The noise store is body acquisition's output: read it when learning starts (not at load), and again
+    // only when the file has changed since.
+    std::error_code ec_size, ec_time;
+    const auto size = std::filesystem::file_size(noise_store_path_, ec_size);
+    const auto mtime = std::filesystem::last_write_time(noise_store_path_, ec_time);
+    const bool unchanged = !ec_size && !ec_time && noise_store_size_ != 0 && size == noise_store_size_ &&
+                           mtime == noise_store_mtime_;
+    if (!unchanged) {
+      try {
+        learner_->setNoiseStore(std::make_shared<vision::NoiseFeatureStore>(vision::NoiseFeatureStore::load(noise_store_path_)));
+        noise_store_size_ = ec_size ? 0 : size;
+        noise_store_mtime_ = mtime;
+      } catch (const std::exception& e) {
+        noise_store_size_ = 0;
+        NODELET_WARN("%s: learning without the noise filter", e.what());
+      }
     }
   }
   learner_->setLearning(on);

@@ -6,8 +6,8 @@ and this test see the simulator's own. Each case is one body_acquisition run of 
    the phase's end how many probes went without, and finishes; the other probes keep their bodies;
  - a burst (commands_in_flight 8) faster than SIFT: every probe keeps its body;
  - each step held until its frame's features are out (the frame before its step): every probe keeps its body;
- - steps swapped in pairs (out of id order): never unnoticed (test_d), and every probe should keep its body (test_e,
-   marked: a known bug of the body detector's pairer)."""
+ - steps swapped in pairs (out of id order): never unnoticed (test_d), and every probe keeps its body (test_e: the
+   pairers take steps in stamp order and wait briefly for a missing predecessor)."""
 import struct
 import threading
 import unittest
@@ -180,14 +180,10 @@ class FaultRelayTest(unittest.TestCase):
             self.assertTrue(watch.warnings('experiment aborted: phase body_acquisition: no body observation (body)'),
                             'the run ended without an error naming what was missing: %s' % watch.warnings(''))
 
-    # Known bug (src/vision's CommandFramePairer, include/visual_collision_learning/vision/command_frame_pairer.h):
-    # it takes steps in arrival order and pairs each with the previous step's after frame, so a probe whose step
-    # comes before its repositioning move's is dropped ("the arm moved between ..."): every probe is lost and the
-    # driver stops (test_d). Remove the mark when the pairer orders steps by stamp.
-    @unittest.expectedFailure
     def test_e_steps_out_of_id_order_lose_no_probe(self):
         watch, probes, bodies, final_phase = self.swap_case()
         self.assert_every_probe_observed(watch, probes, bodies, final_phase)
+
 
 if __name__ == '__main__':
     rostest.rosrun('visual_collision_learning', 'fault_relay', FaultRelayTest)

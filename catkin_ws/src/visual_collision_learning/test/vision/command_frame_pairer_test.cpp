@@ -98,3 +98,95 @@ TEST(CommandFramePairer, MissingFrameIsDroppedOnceLaterFramesArrive) {
   ASSERT_EQ(dropped.size(), 1u);
   EXPECT_EQ(dropped[0].step.id, 1u);
 }
+
+namespace {
+
+// A pairer on a clock the test moves: the reorder wait is 100 ns, at most 3 later steps pending.
+struct ClockedPairer {
+  std::int64_t now = 0;
+  Pairer p{0, 1e-9, 16, 100, 3, [this] { return now; }};
+};
+
+}  // namespace
+
+TEST(CommandFramePairer, StepsSwappedInTransitArePairedInTheirOrder) {
+  ClockedPairer c;
+  c.p.addFrame(100, frame(1));
+  c.p.addStep(step(1, 100, 0.0, 1.0));
+  c.p.addFrame(200, frame(2));
+  c.p.addFrame(300, frame(3));
+  c.p.addStep(step(3, 300, 1.1, 1.2));  // before step 2: it waits
+  EXPECT_TRUE(c.p.takePairs().empty());
+  EXPECT_EQ(c.p.pending(), 1u);
+  c.p.addStep(step(2, 200, 1.0, 1.1));
+  const auto pairs = c.p.takePairs();
+  ASSERT_EQ(pairs.size(), 2u);
+  EXPECT_EQ(pairs[0].step.id, 2u);
+  EXPECT_EQ(*pairs[0].before, 1);
+  EXPECT_EQ(*pairs[0].after, 2);
+  EXPECT_EQ(pairs[1].step.id, 3u);
+  EXPECT_EQ(*pairs[1].before, 2);
+  EXPECT_EQ(*pairs[1].after, 3);
+  EXPECT_EQ(c.p.takeDropped().size(), 1u);  // only the first command's (no before frame)
+}
+
+TEST(CommandFramePairer, AStepWhosePredecessorNeverComesGoesAfterTheWait) {
+  ClockedPairer c;
+  c.p.addFrame(100, frame(1));
+  c.p.addStep(step(1, 100, 0.0, 1.0));
+  c.p.takeDropped();
+  c.p.addFrame(300, frame(3));
+  c.p.addStep(step(3, 300, 1.0, 1.2));  // step 2 was lost
+  c.now = 99;
+  c.p.poll();
+  EXPECT_EQ(c.p.pending(), 1u);
+  c.now = 100;
+  c.p.poll();
+  EXPECT_EQ(c.p.pending(), 0u);
+  const auto pairs = c.p.takePairs();
+  ASSERT_EQ(pairs.size(), 1u);  // the arm did not move in between: still a pair
+  EXPECT_EQ(pairs[0].step.id, 3u);
+  EXPECT_EQ(*pairs[0].before, 1);
+}
+
+TEST(CommandFramePairer, AGapStopsWaitingWhenTooManyLaterStepsPile) {
+  ClockedPairer c;
+  c.p.addFrame(100, frame(1));
+  c.p.addStep(step(1, 100, 0.0, 1.0));
+  for (int k = 3; k <= 5; ++k) {
+    c.p.addFrame(k * 100, frame(k));
+    c.p.addStep(step(static_cast<std::uint32_t>(k), k * 100, 1.0 + 0.1 * (k - 3), 1.1 + 0.1 * (k - 3)));
+  }
+  EXPECT_EQ(c.p.pending(), 3u);  // 3, 4, 5 wait for 2 (the clock never moves)
+  c.p.addFrame(600, frame(6));
+  c.p.addStep(step(6, 600, 1.3, 1.4));  // a 4th: waiting is over
+  EXPECT_EQ(c.p.pending(), 0u);
+  EXPECT_EQ(c.p.takePairs().size(), 4u);
+}
+
+TEST(CommandFramePairer, AStepLaterThanTheWaitIsDroppedWithAReason) {
+  ClockedPairer c;
+  c.p.addFrame(100, frame(1));
+  c.p.addStep(step(1, 100, 0.0, 1.0));
+  c.p.addFrame(200, frame(2));
+  c.p.addFrame(300, frame(3));
+  c.p.addStep(step(3, 300, 1.1, 1.2));
+  c.now = 1000;
+  c.p.poll();
+  c.p.takeDropped();
+  c.p.addStep(step(2, 200, 1.0, 1.1));  // too late: 3 was taken without it
+  const auto dropped = c.p.takeDropped();
+  ASSERT_EQ(dropped.size(), 1u);
+  EXPECT_EQ(dropped[0].step.id, 2u);
+  EXPECT_NE(dropped[0].reason.find("after command 3"), std::string::npos) << dropped[0].reason;
+}
+
+TEST(CommandFramePairer, IdsStartingAgainAreNotWaitedFor) {
+  ClockedPairer c;  // a restarted driver numbers its commands from 1 again
+  c.p.addFrame(100, frame(1));
+  c.p.addStep(step(7, 100, 0.0, 1.0));
+  c.p.addFrame(200, frame(2));
+  c.p.addStep(step(1, 200, 1.0, 1.1));
+  EXPECT_EQ(c.p.pending(), 0u);
+  ASSERT_EQ(c.p.takePairs().size(), 1u);
+}

@@ -54,6 +54,12 @@ class StepAssembler {
     pairer_.addStep(step);
     collect();
   }
+  /// Lets a step waiting for the one before it go once its wait is over (vision::CommandFramePairer::poll).
+  void poll() {
+    pairer_.poll();
+    collect();
+  }
+  std::size_t pendingSteps() const { return pairer_.pending(); }
   void addBody(const BodyReading& body) {
     bodies_[body.id] = body;
     while (bodies_.size() > 64) bodies_.erase(bodies_.begin());

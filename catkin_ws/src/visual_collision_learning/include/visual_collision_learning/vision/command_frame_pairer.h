@@ -2,8 +2,11 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -22,9 +25,12 @@ struct StepInfo {
   Eigen::Vector2d dq_commanded = Eigen::Vector2d::Zero();  ///< [rad]; differs from q_after - q_before when blocked
 };
 
-/// Pairs the frame before and the frame after each command. Frames and steps may arrive in either order.
-/// The before frame of step k is the after frame of step k-1, used only if the arm did not move in between
-/// (q_after of k-1 equals q_before of k within `joint_tolerance`).
+/// Pairs the frame before and the frame after each command. Frames and steps may arrive in either order, and
+/// steps out of order among themselves: they are taken in stamp order (the order the arm carried them out), and a
+/// step whose id is not the last one's + 1 waits up to `reorder_wait_ns` (call poll() to let the time count) or
+/// until `max_reordered` later steps are pending, for the step before it. The before frame of step k is the after
+/// frame of step k-1, used only if the arm did not move in between (q_after of k-1 equals q_before of k within
+/// `joint_tolerance`). A step stamped before the last one taken came too late to be paired and is dropped.
 template <typename Frame>
 class CommandFramePairer {
  public:
@@ -39,10 +45,21 @@ class CommandFramePairer {
     std::string reason;
   };
 
+  using Clock = std::function<std::int64_t()>;  ///< now [ns], monotonic
+  static std::int64_t steadyNow() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  }
+
   /// `stamp_tolerance_ns`: the after frame is the first frame stamped in [step, step + tolerance]
   /// (0 for a simulator that stamps both alike; a camera's latency for a real arm).
-  CommandFramePairer(std::int64_t stamp_tolerance_ns, double joint_tolerance, std::size_t max_frames = 16)
-      : stamp_tolerance_ns_(stamp_tolerance_ns), joint_tolerance_(joint_tolerance), max_frames_(max_frames) {}
+  CommandFramePairer(std::int64_t stamp_tolerance_ns, double joint_tolerance, std::size_t max_frames = 16,
+                     std::int64_t reorder_wait_ns = 500000000, std::size_t max_reordered = 8, Clock clock = steadyNow)
+      : stamp_tolerance_ns_(stamp_tolerance_ns),
+        joint_tolerance_(joint_tolerance),
+        max_frames_(max_frames),
+        reorder_wait_ns_(reorder_wait_ns),
+        max_reordered_(max_reordered),
+        clock_(std::move(clock)) {}
 
   void addFrame(std::int64_t stamp_ns, FramePtr frame) {
     frames_[stamp_ns] = std::move(frame);
@@ -50,9 +67,16 @@ class CommandFramePairer {
     resolve();
   }
   void addStep(const StepInfo& step) {
-    pending_.push_back(step);
+    Pending p{step, clock_()};
+    auto at = std::upper_bound(pending_.begin(), pending_.end(), p,
+                               [](const Pending& a, const Pending& b) { return a.step.stamp_ns < b.step.stamp_ns; });
+    pending_.insert(at, p);
     resolve();
   }
+  /// Lets a step that waits for the one before it go once its wait is over (no frame or step may come meanwhile).
+  void poll() { resolve(); }
+  /// Steps not yet paired or dropped: their frame, or the step before them, is on the way.
+  std::size_t pending() const { return pending_.size(); }
 
   /// Pairs completed since the last call, in step order.
   std::vector<Pair> takePairs() { return take(pairs_); }
@@ -69,7 +93,17 @@ class CommandFramePairer {
 
   void resolve() {
     while (!pending_.empty()) {
-      const StepInfo step = pending_.front();
+      const StepInfo step = pending_.front().step;
+      if (have_last_id_ && step.id > last_id_ + 1 && pending_.size() <= max_reordered_ &&
+          clock_() - pending_.front().arrived_ns < reorder_wait_ns_) {
+        return;  // the step before it may still come (the topics do not keep steps in order)
+      }
+      if (have_last_id_ && step.stamp_ns < last_stamp_ns_) {
+        dropped_.push_back({step, "it came after command " + std::to_string(last_id_) +
+                                      ", a later one, was paired (steps out of order beyond the reorder wait)"});
+        pending_.pop_front();
+        continue;
+      }
       auto it = frames_.lower_bound(step.stamp_ns);
       const bool have = it != frames_.end() && it->first - step.stamp_ns <= stamp_tolerance_ns_;
       if (!have) {
@@ -77,11 +111,11 @@ class CommandFramePairer {
         if (!hopeless) return;  // its frame is still on the way
         dropped_.push_back({step, "no image within the stamp tolerance of the step"});
         have_previous_ = false;
-        pending_.pop_front();
+        taken();
         continue;
       }
       if (!step.accepted) {
-        pending_.pop_front();  // refused: nothing moved; the previous after frame stays the reference
+        taken();  // refused: nothing moved; the previous after frame stays the reference
         continue;
       }
       if (!have_previous_) {
@@ -99,15 +133,32 @@ class CommandFramePairer {
       previous_ = step;
       previous_stamp_ns_ = it->first;
       have_previous_ = true;
-      pending_.pop_front();
+      taken();
     }
   }
 
+  void taken() {  // the front step is done with (paired, dropped or refused)
+    last_id_ = pending_.front().step.id;
+    last_stamp_ns_ = pending_.front().step.stamp_ns;
+    have_last_id_ = true;
+    pending_.pop_front();
+  }
+
+  struct Pending {
+    StepInfo step;
+    std::int64_t arrived_ns;
+  };
   std::int64_t stamp_tolerance_ns_;
   double joint_tolerance_;
   std::size_t max_frames_;
+  std::int64_t reorder_wait_ns_;
+  std::size_t max_reordered_;
+  Clock clock_;
   std::map<std::int64_t, FramePtr> frames_;
-  std::deque<StepInfo> pending_;
+  std::deque<Pending> pending_;  // by stamp
+  std::uint32_t last_id_ = 0;    // the step last taken (paired, dropped or refused)
+  std::int64_t last_stamp_ns_ = 0;
+  bool have_last_id_ = false;
   StepInfo previous_;
   std::int64_t previous_stamp_ns_ = 0;
   bool have_previous_ = false;
