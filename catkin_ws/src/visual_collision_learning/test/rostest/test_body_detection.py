@@ -43,15 +43,22 @@ class BodyDetectionTest(unittest.TestCase):
         while pub.get_num_connections() == 0 and rospy.get_time() < deadline:
             rospy.sleep(0.05)
 
-        def send(i, q, mode):
+        def send(i, q, mode, wait=TIMEOUT):
             pub.publish(MotorCommand(id=i, mode=mode, q=q))
             with cond:
-                self.assertTrue(cond.wait_for(lambda: i in steps, TIMEOUT), 'no step for %d' % i)
+                got = cond.wait_for(lambda: i in steps, wait)
+            if wait == TIMEOUT:
+                self.assertTrue(got, 'no step for %d' % i)
+            return got
 
         # Warm-up: the chain simulator -> SIFT -> body detector is connected once a zero move comes back
-        # as a body observation (found=false: nothing moved).
-        for i in range(100, 130):
-            send(i, [0.0, 0.0], MotorCommand.RELATIVE)
+        # as a body observation (found=false: nothing moved). A command published as the connection comes up may
+        # be lost: a warm-up command without a step is sent again (under a new id) rather than failing.
+        deadline = rospy.get_time() + TIMEOUT
+        for i in range(100, 160):
+            if not send(i, [0.0, 0.0], MotorCommand.RELATIVE, wait=5.0):
+                self.assertLess(rospy.get_time(), deadline, 'no step for the warm-up commands 100..%d' % i)
+                continue
             with cond:
                 if cond.wait_for(lambda: i in bodies, 2.0):
                     break

@@ -190,10 +190,13 @@ class RvizReplayTest(unittest.TestCase):
         signal.signal(signal.SIGTERM, lambda *_: sys.exit(1))
         try:
             cls.record(env)
-            cls.start_x(env)
+            # Xvfb, rosbag play and rviz run none of the package's code: make sanitize's preloaded ASan runtime only
+            # slows them (rviz did not subscribe within 180 s under it).
+            plain = {k: v for k, v in env.items() if k != 'LD_PRELOAD'}
+            cls.start_x(plain)
             cls.procs['replay'] = start(['roslaunch', PKG, 'replay.launch', 'bag:=' + cls.bag, 'delay:=2', 'rate:=%g' % cls.rate,
                                          'rviz_config:=' + cls.rviz_config],
-                                        os.path.join(cls.tmp, 'replay.log'), dict(env, DISPLAY=cls.display))
+                                        os.path.join(cls.tmp, 'replay.log'), dict(plain, DISPLAY=cls.display))
             cls.replay_log = os.path.join(cls.tmp, 'replay.log')
         except BaseException:
             cls.tearDownClass()
