@@ -19,10 +19,11 @@
 #include <ros/ros.h>
 #include <std_srvs/SetBool.h>
 
-#include <filesystem>
 #include <memory>
 #include <mutex>
-#include <system_error>
+#include <tuple>
+
+#include <sys/stat.h>
 
 namespace visual_collision_learning {
 class CollisionLearnerNodelet : public nodelet::Nodelet {
@@ -51,10 +52,12 @@ class CollisionLearnerNodelet : public nodelet::Nodelet {
   std::unique_ptr<collision::CollisionLearner> learner_;
   std::unique_ptr<collision::StepAssembler<Frame>> assembler_;
   std::string noise_store_path_, memory_path_;
-  // What the noise store file was when last read (size, mtime): an unchanged file is not read again. A soak
-  // switches learning on hundreds of times; re-parsing a 10 MB file each time only churned the heap.
-  std::uintmax_t noise_store_size_ = 0;
-  std::filesystem::file_time_type noise_store_mtime_{};
+  // What the noise store file was when last read (inode, size, mtime; every save is a new inode, since it is
+  // written atomically): an unchanged file is not read again. A soak switches learning on hundreds of times;
+  // re-reading a 10 MB file each time only churned the heap.
+  using FileIdentity = std::tuple<ino_t, off_t, std::int64_t>;
+  FileIdentity noise_store_read_{};
+  bool noise_store_known_ = false;
   bool memory_dirty_ = false;
   std::unique_ptr<LearningSwitches> switches_;
   std::unique_ptr<LiveParams<CollisionLearnerLiveConfig>> live_;  // switch scale, recogniser thresholds
@@ -161,18 +164,17 @@ std::string CollisionLearnerNodelet::setLearning(bool on) {
   if (on && !noise_store_path_.empty()) {
     // The noise store is body acquisition's output: read it when learning starts (not at load), and again
     // only when the file has changed since.
-    std::error_code ec_size, ec_time;
-    const auto size = std::filesystem::file_size(noise_store_path_, ec_size);
-    const auto mtime = std::filesystem::last_write_time(noise_store_path_, ec_time);
-    const bool unchanged = !ec_size && !ec_time && noise_store_size_ != 0 && size == noise_store_size_ &&
-                           mtime == noise_store_mtime_;
-    if (!unchanged) {
+    struct stat st {};
+    const bool exists = ::stat(noise_store_path_.c_str(), &st) == 0;
+    const FileIdentity now{st.st_ino, st.st_size,
+                           static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec};
+    if (!(exists && noise_store_known_ && now == noise_store_read_)) {
+      noise_store_known_ = false;
       try {
         learner_->setNoiseStore(std::make_shared<vision::NoiseFeatureStore>(vision::NoiseFeatureStore::load(noise_store_path_)));
-        noise_store_size_ = ec_size ? 0 : size;
-        noise_store_mtime_ = mtime;
+        noise_store_read_ = now;
+        noise_store_known_ = exists;
       } catch (const std::exception& e) {
-        noise_store_size_ = 0;
         NODELET_WARN("%s: learning without the noise filter", e.what());
       }
     }

@@ -190,3 +190,50 @@ TEST(CommandFramePairer, IdsStartingAgainAreNotWaitedFor) {
   EXPECT_EQ(c.p.pending(), 0u);
   ASSERT_EQ(c.p.takePairs().size(), 1u);
 }
+
+TEST(CommandFramePairer, EqualStampsAreTakenInIdOrderWithoutWaiting) {
+  ClockedPairer c;
+  c.p.addFrame(100, frame(1));
+  c.p.addStep(step(1, 100, 0.0, 1.0));
+  c.p.addFrame(200, frame(2));
+  c.p.addStep(step(3, 200, 1.0, 1.0));  // a refused-like zero move stamped as step 2 (same image)
+  c.p.addStep(step(2, 200, 1.0, 1.0));
+  EXPECT_EQ(c.p.pending(), 0u);  // 2 was already here: nothing to wait for
+  const auto pairs = c.p.takePairs();
+  ASSERT_EQ(pairs.size(), 2u);
+  EXPECT_EQ(pairs[0].step.id, 2u);
+  EXPECT_EQ(pairs[1].step.id, 3u);
+}
+
+TEST(CommandFramePairer, ADuplicateOfTheLastStepIsDroppedNotPairedAgain) {
+  ClockedPairer c;
+  c.p.addFrame(100, frame(1));
+  c.p.addStep(step(1, 100, 0.0, 1.0));
+  c.p.addFrame(200, frame(2));
+  c.p.addStep(step(2, 200, 1.0, 1.1));
+  ASSERT_EQ(c.p.takePairs().size(), 1u);
+  c.p.takeDropped();
+  c.p.addStep(step(2, 200, 1.0, 1.1));
+  EXPECT_TRUE(c.p.takePairs().empty());
+  const auto dropped = c.p.takeDropped();
+  ASSERT_EQ(dropped.size(), 1u);
+  EXPECT_NE(dropped[0].reason.find("duplicate"), std::string::npos) << dropped[0].reason;
+}
+
+TEST(CommandFramePairer, StampsGoingBackWithAnUnrelatedIdStartANewChain) {
+  ClockedPairer c;  // a recorded run played again into the same learners: time starts over
+  c.p.addFrame(1000, frame(1));
+  c.p.addStep(step(40, 1000, 0.0, 1.0));
+  c.p.addFrame(1100, frame(2));
+  c.p.addStep(step(41, 1100, 1.0, 1.1));
+  ASSERT_EQ(c.p.takePairs().size(), 1u);
+  c.p.addFrame(100, frame(3));
+  c.p.addStep(step(1, 100, 0.0, 1.0));
+  c.p.addFrame(200, frame(4));
+  c.p.addStep(step(2, 200, 1.0, 1.1));
+  const auto pairs = c.p.takePairs();
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_EQ(pairs[0].step.id, 2u);
+  EXPECT_EQ(*pairs[0].before, 3);
+  EXPECT_EQ(*pairs[0].after, 4);
+}

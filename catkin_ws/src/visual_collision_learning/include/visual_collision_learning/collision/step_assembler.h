@@ -28,7 +28,7 @@ struct BodyReading {
 /// by vision::CommandFramePairer) and, for a probe (a command small enough to be one), the body detector's
 /// observation of it. Everything may arrive in any order. A probe waits for its body; when `max_waiting`
 /// later commands are complete before it, it goes on without one (a lost observation never stalls the
-/// learner). Commands come out in command order.
+/// learner). Commands come out in the pairer's order (stamp order).
 template <typename Frame>
 class StepAssembler {
  public:

@@ -26,11 +26,13 @@ struct StepInfo {
 };
 
 /// Pairs the frame before and the frame after each command. Frames and steps may arrive in either order, and
-/// steps out of order among themselves: they are taken in stamp order (the order the arm carried them out), and a
-/// step whose id is not the last one's + 1 waits up to `reorder_wait_ns` (call poll() to let the time count) or
-/// until `max_reordered` later steps are pending, for the step before it. The before frame of step k is the after
-/// frame of step k-1, used only if the arm did not move in between (q_after of k-1 equals q_before of k within
-/// `joint_tolerance`). A step stamped before the last one taken came too late to be paired and is dropped.
+/// steps out of order among themselves: they are taken in stamp order (the order the arm carried them out; ids break
+/// ties), and a step whose id is not the last one's + 1 waits up to `reorder_wait_ns` (call poll() to let the time
+/// count) or until `max_reordered` later steps are pending, for the step before it. The before frame of step k is
+/// the after frame of step k-1, used only if the arm did not move in between (q_after of k-1 equals q_before of k
+/// within `joint_tolerance`). A step stamped before the last one taken is dropped when it is a late one (an id at
+/// most `max_reordered` below) or a duplicate; any other is a new time line (a restarted arm or clock): the chain
+/// starts again from it.
 template <typename Frame>
 class CommandFramePairer {
  public:
@@ -68,8 +70,9 @@ class CommandFramePairer {
   }
   void addStep(const StepInfo& step) {
     Pending p{step, clock_()};
-    auto at = std::upper_bound(pending_.begin(), pending_.end(), p,
-                               [](const Pending& a, const Pending& b) { return a.step.stamp_ns < b.step.stamp_ns; });
+    auto at = std::upper_bound(pending_.begin(), pending_.end(), p, [](const Pending& a, const Pending& b) {
+      return a.step.stamp_ns < b.step.stamp_ns || (a.step.stamp_ns == b.step.stamp_ns && a.step.id < b.step.id);
+    });
     pending_.insert(at, p);
     resolve();
   }
@@ -78,7 +81,7 @@ class CommandFramePairer {
   /// Steps not yet paired or dropped: their frame, or the step before them, is on the way.
   std::size_t pending() const { return pending_.size(); }
 
-  /// Pairs completed since the last call, in step order.
+  /// Pairs completed since the last call, in stamp order.
   std::vector<Pair> takePairs() { return take(pairs_); }
   /// Steps that could not be paired, with the reason.
   std::vector<Dropped> takeDropped() { return take(dropped_); }
@@ -94,15 +97,25 @@ class CommandFramePairer {
   void resolve() {
     while (!pending_.empty()) {
       const StepInfo step = pending_.front().step;
-      if (have_last_id_ && step.id > last_id_ + 1 && pending_.size() <= max_reordered_ &&
-          clock_() - pending_.front().arrived_ns < reorder_wait_ns_) {
+      if (have_last_id_ && step.id > last_id_ + 1 && waitForPredecessor()) {
         return;  // the step before it may still come (the topics do not keep steps in order)
       }
-      if (have_last_id_ && step.stamp_ns < last_stamp_ns_) {
-        dropped_.push_back({step, "it came after command " + std::to_string(last_id_) +
-                                      ", a later one, was paired (steps out of order beyond the reorder wait)"});
+      if (have_last_id_ && step.id == last_id_ && step.stamp_ns <= last_stamp_ns_) {
+        dropped_.push_back({step, "a duplicate of the command last taken"});
         pending_.pop_front();
         continue;
+      }
+      if (have_last_id_ && (step.stamp_ns < last_stamp_ns_ || (step.stamp_ns == last_stamp_ns_ && step.id < last_id_))) {
+        if (step.id < last_id_ && last_id_ - step.id <= max_reordered_) {
+          dropped_.push_back({step, "it came after command " + std::to_string(last_id_) +
+                                        ", a later one, was taken (steps out of order beyond the reorder wait)"});
+          pending_.pop_front();
+          continue;
+        }
+        // Stamps went back with an unrelated id: the arm (or the clock) restarted. The old time line's frames,
+        // stamped after this step, would make it look hopeless; the chain starts again from this step.
+        frames_.erase(frames_.upper_bound(step.stamp_ns + stamp_tolerance_ns_), frames_.end());
+        have_last_id_ = have_previous_ = false;
       }
       auto it = frames_.lower_bound(step.stamp_ns);
       const bool have = it != frames_.end() && it->first - step.stamp_ns <= stamp_tolerance_ns_;
@@ -135,6 +148,18 @@ class CommandFramePairer {
       have_previous_ = true;
       taken();
     }
+  }
+
+  /// Whether the front step, whose id leaves a gap, still waits for the step before it.
+  bool waitForPredecessor() const {
+    if (pending_.size() > max_reordered_) return false;
+    const std::uint32_t front = pending_.front().step.id;
+    std::int64_t first_arrival = pending_.front().arrived_ns;
+    for (const Pending& p : pending_) {
+      if (p.step.id > last_id_ && p.step.id < front) return false;  // it is here already, stamped later: take in order
+      first_arrival = std::min(first_arrival, p.arrived_ns);
+    }
+    return clock_() - first_arrival < reorder_wait_ns_;
   }
 
   void taken() {  // the front step is done with (paired, dropped or refused)
