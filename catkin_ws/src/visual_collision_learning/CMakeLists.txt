@@ -103,6 +103,7 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/feature_conversions.cpp
   src/nodelets/feature_extractor_nodelet.cpp
   src/nodelets/grid_planner_nodelet.cpp
+  src/nodelets/heap_trim_nodelet.cpp
   src/nodelets/input_checks.cpp
   src/nodelets/jacobian_conversions.cpp
   src/nodelets/jacobian_estimator_nodelet.cpp

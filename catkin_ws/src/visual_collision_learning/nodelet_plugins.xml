@@ -56,4 +56,10 @@
     <description>A real arm behind a joint position controller: MotorCommands to Float64MultiArray targets, each
       answered on arm/step from the joint states once the motion ended, with one camera image stamped as it.</description>
   </class>
+  <class name="visual_collision_learning/HeapTrim"
+         type="visual_collision_learning::HeapTrimNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>Hands the manager's free malloc pages back to the system every period seconds (glibc otherwise
+      keeps what each thread freed); the service ~trim does it at once.</description>
+  </class>
 </library>

@@ -10,6 +10,7 @@
   <arg name="body_model" default=""/>
   <arg name="sift_scale" default=""/>
   <arg name="manager" default="vcl_manager"/>
+  <arg name="heap_trim_period" default="5.0" doc="[s] between two returns of the manager's free heap to the system"/>
   <arg name="distributed" default="false" doc="true: each nodelet its own process (nodelet standalone)"/>
   <arg name="replay_learning_switches" default="false" doc="true: the collision learner switches learning as the recorded run did (collision_learner/recorded_learning), not by its service"/>
 
@@ -47,5 +48,12 @@
     <param name="memory_path" value="$(arg results_dir)/models/collision_features.yml"/>
     <param if="$(eval models != '')" name="load_memory" value="$(arg models)collision_features.yml"/>
     <param if="$(arg replay_learning_switches)" name="replay_learning_switches" value="true"/>
+  </node>
+  <!-- The manager's freed memory back to the system now and then, so that what glibc keeps of what the
+       threads freed does not pile up over a long run (make soak). Per process: not with distributed (each nodelet
+       its own process). -->
+  <node unless="$(arg distributed)" pkg="nodelet" type="nodelet" name="heap_trim"
+        args="load visual_collision_learning/HeapTrim $(arg manager) --no-bond" output="screen">
+    <param name="period" value="$(arg heap_trim_period)"/>
   </node>
 </launch>

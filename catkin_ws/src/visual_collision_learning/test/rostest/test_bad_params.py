@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """Broken scene parameters make the Simulator's load fail with a message naming the parameter, while the
-manager keeps running and still loads a good simulator afterwards."""
+manager keeps running and still loads a good simulator afterwards. The HeapTrim housekeeping nodelet likewise
+refuses a period that is not > 0."""
 import glob
 import os
+import re
 import unittest
 
 import rospy
@@ -91,6 +93,42 @@ class BadParamsTest(unittest.TestCase):
         sub.unregister()
         self.assertFalse(missing, 'errors that did not name their parameter: %s; %d log lines, last: %s' %
                          (missing, len(seen), seen[-5:]))
+
+    def test_heap_trim_refuses_a_bad_period_and_loads_a_good_one(self):
+        from rosgraph_msgs.msg import Log
+        seen = []
+        sub = rospy.Subscriber('/rosout', Log, lambda m: seen.append(m.msg), queue_size=100)
+        deadline = rospy.get_time() + 10
+        while sub.get_num_connections() == 0 and rospy.get_time() < deadline:
+            rospy.sleep(0.05)
+
+        def load(name, period):
+            rospy.set_param('/%s/period' % name, period)
+            try:
+                return self.load(name='/' + name, type='visual_collision_learning/HeapTrim', remap_source_args=[],
+                                 remap_target_args=[], my_argv=[], bond_id='').success
+            except rospy.ServiceException:
+                return False
+
+        for name, period in (('trim_negative', -1.0), ('trim_zero', 0.0), ('trim_nan', float('nan'))):
+            self.assertFalse(load(name, period), '%s: HeapTrim loaded with period %s' % (name, period))
+            self.assertNotIn('/' + name, self.list().nodelets)
+        self.assertTrue(load('trim_good', 0.5), 'HeapTrim did not load with period 0.5')
+        from std_srvs.srv import Trigger
+        rospy.wait_for_service('/trim_good/trim', 10)
+        rospy.sleep(2.0)  # four periods
+        answer = rospy.ServiceProxy('/trim_good/trim', Trigger)()
+        self.assertTrue(answer.success, answer.message)
+        m = re.match(r'resident (\d+) -> (\d+) kB \((\d+) periodic trims so far\)$', answer.message)
+        self.assertIsNotNone(m, answer.message)
+        self.assertGreater(int(m.group(2)), 0, answer.message)
+        self.assertGreaterEqual(int(m.group(3)), 2, 'the timer did not trim: ' + answer.message)
+        deadline = rospy.get_time() + 10
+        while rospy.get_time() < deadline and not any('trim_negative/period: must be > 0' in m for m in seen):
+            rospy.sleep(0.1)
+        sub.unregister()
+        self.assertTrue(any('trim_negative/period: must be > 0' in m for m in seen), seen[-5:])
+        self.assertTrue(self.unload(name='/trim_good').success)
 
 
 if __name__ == '__main__':
