@@ -5,6 +5,7 @@
 #include "input_checks.h"
 #include "live_params.h"
 #include "param_reader.h"
+#include "step_feed.h"
 
 #include "visual_collision_learning/BodyDetectorLiveConfig.h"
 #include "visual_collision_learning/ExperimentStatus.h"
@@ -45,13 +46,13 @@ class BodyDetectorNodelet : public nodelet::Nodelet {
   void publishDebugImage(const vision::CommandFramePairer<Frame>::Pair& pair, const vision::BodyResult& body);
   void saveNoiseStore();
 
-  ros::Subscriber features_sub_, step_sub_, image_sub_, status_sub_;
+  ros::Subscriber features_sub_, image_sub_, status_sub_;
   ros::Publisher body_pub_, compare_pub_, matches_pub_, debug_pub_;
 
   // Processing state
   std::mutex mutex_;
   std::unique_ptr<vision::CommandFramePairer<Frame>> pairer_;
-  ros::SteadyTimer reorder_timer_;
+  std::unique_ptr<StepFeed<vision::CommandFramePairer<Frame>>> steps_;
   std::unique_ptr<vision::BodyProbeDetector> detector_;  // the configured matcher, and others measured beside it
   std::unique_ptr<vision::NoiseFeatureCollector> noise_;
   std::map<std::int64_t, sensor_msgs::ImageConstPtr> images_;  // for the debug image only
@@ -119,18 +120,7 @@ void BodyDetectorNodelet::onInit() {
     pairer_->addFrame(static_cast<std::int64_t>(msg->header.stamp.toNSec()), frame);
     process();
   });
-  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, refusingBad<StepResult>(getName(), "arm/step", [this](const StepResultConstPtr& msg) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    pairer_->addStep(toStepInfo(*msg));
-    process();
-  }));
-  // A step that waits for the one before it (out of order in transit) is let go by time, even with nothing arriving.
-  reorder_timer_ = nh.createSteadyTimer(ros::WallDuration(0.1), [this](const ros::SteadyTimerEvent&) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (pairer_->pending() == 0) return;
-    pairer_->poll();
-    process();
-  });
+  steps_ = std::make_unique<StepFeed<vision::CommandFramePairer<Frame>>>(nh, getName(), mutex_, *pairer_, [this] { process(); });
   // The noise store is written once per phase (and when unloaded), not after every body.
   status_sub_ = nh.subscribe<ExperimentStatus>("experiment/status", 1000, [this](const ExperimentStatusConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);

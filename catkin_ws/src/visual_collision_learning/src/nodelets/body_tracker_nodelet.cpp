@@ -5,6 +5,7 @@
 #include "body_tracking_conversions.h"
 #include "feature_conversions.h"
 #include "input_checks.h"
+#include "step_feed.h"
 
 #include "visual_collision_learning/ExperimentStatus.h"
 #include "visual_collision_learning/common/message_join.h"
@@ -39,7 +40,7 @@ class BodyTrackerNodelet : public nodelet::Nodelet {
   /// Drops the model if `frames` are of another size than its images (another camera); its file stays as it is.
   void dropModelIfFor(const cv::Size& frames);
 
-  ros::Subscriber features_sub_, step_sub_, body_sub_, status_sub_;
+  ros::Subscriber features_sub_, body_sub_, status_sub_;
   ros::Publisher tracked_pub_;
   std::mutex mutex_;
   std::string model_path_, load_path_, learn_phase_;
@@ -48,7 +49,7 @@ class BodyTrackerNodelet : public nodelet::Nodelet {
   std::unique_ptr<vision::BodyModelLearner> learner_;
   std::optional<vision::BodyTracker> tracker_;  // empty until a model is learnt or loaded
   std::unique_ptr<vision::CommandFramePairer<Frame>> pairer_;
-  ros::SteadyTimer reorder_timer_;
+  std::unique_ptr<StepFeed<vision::CommandFramePairer<Frame>>> steps_;
   // Training: a body cluster waits for its frame's features (or they for it), joined by stamp.
   std::unique_ptr<KeyedJoin<std::int64_t, FramePtr, BodyObservationConstPtr>> training_;
 };
@@ -116,18 +117,7 @@ void BodyTrackerNodelet::onInit() {
     pairer_->addFrame(stamp, frame);
     track();
   });
-  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, refusingBad<StepResult>(getName(), "arm/step", [this](const StepResultConstPtr& msg) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    pairer_->addStep(toStepInfo(*msg));
-    track();
-  }));
-  // A step that waits for the one before it (out of order in transit) is let go by time, even with nothing arriving.
-  reorder_timer_ = nh.createSteadyTimer(ros::WallDuration(0.1), [this](const ros::SteadyTimerEvent&) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (pairer_->pending() == 0) return;
-    pairer_->poll();
-    track();
-  });
+  steps_ = std::make_unique<StepFeed<vision::CommandFramePairer<Frame>>>(nh, getName(), mutex_, *pairer_, [this] { track(); });
   body_sub_ = nh.subscribe<BodyObservation>("body", 50, refusingBad<BodyObservation>(getName(), "body", [this](const BodyObservationConstPtr& msg) {
     if (!msg->found) return;
     std::lock_guard<std::mutex> lock(mutex_);

@@ -10,9 +10,11 @@
 #include "jacobian_conversions.h"
 #include "learning_switches.h"
 #include "live_params.h"
+#include "step_feed.h"
 
 #include "visual_collision_learning/CollisionLearnerLiveConfig.h"
 #include "visual_collision_learning/collision/step_assembler.h"
+#include "visual_collision_learning/common/file_identity.h"
 
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -21,9 +23,6 @@
 
 #include <memory>
 #include <mutex>
-#include <tuple>
-
-#include <sys/stat.h>
 
 namespace visual_collision_learning {
 class CollisionLearnerNodelet : public nodelet::Nodelet {
@@ -42,22 +41,18 @@ class CollisionLearnerNodelet : public nodelet::Nodelet {
   void saveMemory();
 
   // Subscriptions, service and publications
-  ros::Subscriber features_sub_, step_sub_, body_sub_, cluster_sub_, grid_sub_;
+  ros::Subscriber features_sub_, body_sub_, cluster_sub_, grid_sub_;
   ros::ServiceServer set_learning_srv_;
-  ros::SteadyTimer reorder_timer_;
   ros::Publisher state_pub_;
   // Processing state
   std::mutex mutex_;
   collision::CollisionLearnerConfig config_;
   std::unique_ptr<collision::CollisionLearner> learner_;
   std::unique_ptr<collision::StepAssembler<Frame>> assembler_;
+  std::unique_ptr<StepFeed<collision::StepAssembler<Frame>>> steps_;
   std::string noise_store_path_, memory_path_;
-  // What the noise store file was when last read (inode, size, mtime; every save is a new inode, since it is
-  // written atomically): an unchanged file is not read again. A soak switches learning on hundreds of times;
-  // re-reading a 10 MB file each time only churned the heap.
-  using FileIdentity = std::tuple<ino_t, off_t, std::int64_t>;
-  FileIdentity noise_store_read_{};
-  bool noise_store_known_ = false;
+  // A soak switches learning on hundreds of times; re-reading an unchanged 10 MB file each time only churned the heap.
+  ChangedFileReader noise_store_reader_;
   bool memory_dirty_ = false;
   std::unique_ptr<LearningSwitches> switches_;
   std::unique_ptr<LiveParams<CollisionLearnerLiveConfig>> live_;  // switch scale, recogniser thresholds
@@ -95,8 +90,7 @@ void CollisionLearnerNodelet::onInit() {
     NODELET_ERROR("%s; starting with an empty memory (the file is left as it is)", e.what());
     if (memory_path_ == load_path) memory_path_.clear();
   }
-  assembler_ = std::make_unique<collision::StepAssembler<Frame>>(static_cast<std::int64_t>(stamp_tolerance * 1e9), 1e-6,
-                                                                  max_probe_step);
+  assembler_ = std::make_unique<collision::StepAssembler<Frame>>(std::int64_t(stamp_tolerance * 1e9), 1e-6, max_probe_step);
   state_pub_ = nh.advertise<CollisionState>("collision_state", 50);
   pictures_ = std::make_unique<CollisionPictures>(nh, pnh);
   set_learning_srv_ = pnh.advertiseService("set_learning", &CollisionLearnerNodelet::onSetLearning, this);
@@ -119,22 +113,8 @@ void CollisionLearnerNodelet::onInit() {
     assembler_->addFrame(static_cast<std::int64_t>(m->header.stamp.toNSec()), frame);
     process();
   });
-  step_sub_ = nh.subscribe<StepResult>("arm/step", 50, refusingBad<StepResult>(getName(), "arm/step", [this](const StepResultConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (m->q_before.size() != 2 || m->q_after.size() != 2 || m->dq_commanded.size() != 2) {
-      NODELET_ERROR_THROTTLE(1.0, "arm/step %u does not carry 2 joints: ignored", m->id);
-      return;
-    }
-    assembler_->addStep(toStepInfo(*m));
-    process();
-  }));
-  // A step that waits for the one before it (out of order in transit) is let go by time, even with nothing arriving.
-  reorder_timer_ = nh.createSteadyTimer(ros::WallDuration(0.1), [this](const ros::SteadyTimerEvent&) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (assembler_->pendingSteps() == 0) return;
-    assembler_->poll();
-    process();
-  });
+  steps_ = std::make_unique<StepFeed<collision::StepAssembler<Frame>>>(nh, getName(), mutex_, *assembler_,
+                                                                       [this] { process(); }, jointCountProblem);
   body_sub_ = nh.subscribe<BodyObservation>(body_topic, 50, refusingBad<BodyObservation>(getName(), body_topic, [this](const BodyObservationConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     assembler_->addBody(toBodyReading(*m));
@@ -164,19 +144,12 @@ std::string CollisionLearnerNodelet::setLearning(bool on) {
   if (on && !noise_store_path_.empty()) {
     // The noise store is body acquisition's output: read it when learning starts (not at load), and again
     // only when the file has changed since.
-    struct stat st {};
-    const bool exists = ::stat(noise_store_path_.c_str(), &st) == 0;
-    const FileIdentity now{st.st_ino, st.st_size,
-                           static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec};
-    if (!(exists && noise_store_known_ && now == noise_store_read_)) {
-      noise_store_known_ = false;
-      try {
-        learner_->setNoiseStore(std::make_shared<vision::NoiseFeatureStore>(vision::NoiseFeatureStore::load(noise_store_path_)));
-        noise_store_read_ = now;
-        noise_store_known_ = exists;
-      } catch (const std::exception& e) {
-        NODELET_WARN("%s: learning without the noise filter", e.what());
-      }
+    try {
+      noise_store_reader_.readIfChanged(noise_store_path_, [this](const std::string& path) {
+        learner_->setNoiseStore(std::make_shared<vision::NoiseFeatureStore>(vision::NoiseFeatureStore::load(path)));
+      });
+    } catch (const std::exception& e) {
+      NODELET_WARN("%s: learning without the noise filter", e.what());
     }
   }
   learner_->setLearning(on);

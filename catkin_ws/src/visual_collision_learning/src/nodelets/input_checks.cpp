@@ -57,6 +57,13 @@ std::string ofCommand(std::uint32_t id, const std::string& problem) {
 
 std::string problemOf(const StepResult& step) { return ofCommand(step.id, stepProblem(step)); }
 
+std::string jointCountProblem(const StepResult& step) {
+  if (step.q_before.size() == 2 && step.q_after.size() == 2 && step.dq_commanded.size() == 2) return "";
+  return ofCommand(step.id, std::to_string(step.q_before.size()) + " + " + std::to_string(step.q_after.size()) + " + " +
+                                std::to_string(step.dq_commanded.size()) +
+                                " values in q_before + q_after + dq_commanded, expected 2 each");
+}
+
 std::string problemOf(const MotorCommand& command) {
   if (command.mode != MotorCommand::RELATIVE && command.mode != MotorCommand::ABSOLUTE) {
     return ofCommand(command.id, "unknown mode " + std::to_string(command.mode) + " (0 RELATIVE, 1 ABSOLUTE)");

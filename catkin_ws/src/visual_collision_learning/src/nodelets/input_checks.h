@@ -26,6 +26,9 @@ namespace visual_collision_learning {
 /// For an accepted step, "command <id>: " then a non-finite joint value (q_before, q_after, dq_commanded) or fewer or
 /// more than two joints in q_before and q_after; "" for a refused one (nothing moved; its readings may be unknown).
 std::string problemOf(const StepResult& step);
+/// For any step, refused ones too, "command <id>: " then the counts of q_before, q_after and dq_commanded when they
+/// are not 2 each; "" when they are. For a learner that reads every step's joints (the collision learner).
+std::string jointCountProblem(const StepResult& step);
 /// "command <id>: " then a non-finite q, or an unknown mode.
 std::string problemOf(const MotorCommand& command);
 /// "command <id>: " then, for a found body, a non-finite position, displacement, mean_displacement or confidence.

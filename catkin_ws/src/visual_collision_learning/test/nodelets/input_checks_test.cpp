@@ -54,6 +54,17 @@ sensor_msgs::CameraInfo info(std::uint32_t w, std::uint32_t h) {
 
 }  // namespace
 
+TEST(InputChecks, JointCountProblemAsksForTwoValuesInEveryJointArrayEvenOfARefusedStep) {
+  expectProblem(vcl::jointCountProblem(goodStep()), "");
+  vcl::StepResult s = goodStep();
+  s.accepted = false;
+  s.dq_commanded.clear();
+  expectProblem(vcl::jointCountProblem(s), "command 7: 2 + 2 + 0 values in q_before + q_after + dq_commanded, expected 2 each");
+  s = goodStep();
+  s.q_before.push_back(0.0);
+  expectProblem(vcl::jointCountProblem(s), "3 + 2 + 2 values");
+}
+
 TEST(InputChecks, StepResultNonFiniteJointsOrAnAcceptedStepWithoutTwoJointsAreRefusedNamingTheCommand) {
   expectProblem(vcl::problemOf(goodStep()), "");
   vcl::StepResult s = goodStep();

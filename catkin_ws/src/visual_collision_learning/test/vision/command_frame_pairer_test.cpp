@@ -117,7 +117,7 @@ TEST(CommandFramePairer, StepsSwappedInTransitArePairedInTheirOrder) {
   c.p.addFrame(300, frame(3));
   c.p.addStep(step(3, 300, 1.1, 1.2));  // before step 2: it waits
   EXPECT_TRUE(c.p.takePairs().empty());
-  EXPECT_EQ(c.p.pending(), 1u);
+  EXPECT_EQ(c.p.pendingSteps(), 1u);
   c.p.addStep(step(2, 200, 1.0, 1.1));
   const auto pairs = c.p.takePairs();
   ASSERT_EQ(pairs.size(), 2u);
@@ -139,10 +139,10 @@ TEST(CommandFramePairer, AStepWhosePredecessorNeverComesGoesAfterTheWait) {
   c.p.addStep(step(3, 300, 1.0, 1.2));  // step 2 was lost
   c.now = 99;
   c.p.poll();
-  EXPECT_EQ(c.p.pending(), 1u);
+  EXPECT_EQ(c.p.pendingSteps(), 1u);
   c.now = 100;
   c.p.poll();
-  EXPECT_EQ(c.p.pending(), 0u);
+  EXPECT_EQ(c.p.pendingSteps(), 0u);
   const auto pairs = c.p.takePairs();
   ASSERT_EQ(pairs.size(), 1u);  // the arm did not move in between: still a pair
   EXPECT_EQ(pairs[0].step.id, 3u);
@@ -157,10 +157,10 @@ TEST(CommandFramePairer, AGapStopsWaitingWhenTooManyLaterStepsPile) {
     c.p.addFrame(k * 100, frame(k));
     c.p.addStep(step(static_cast<std::uint32_t>(k), k * 100, 1.0 + 0.1 * (k - 3), 1.1 + 0.1 * (k - 3)));
   }
-  EXPECT_EQ(c.p.pending(), 3u);  // 3, 4, 5 wait for 2 (the clock never moves)
+  EXPECT_EQ(c.p.pendingSteps(), 3u);  // 3, 4, 5 wait for 2 (the clock never moves)
   c.p.addFrame(600, frame(6));
   c.p.addStep(step(6, 600, 1.3, 1.4));  // a 4th: waiting is over
-  EXPECT_EQ(c.p.pending(), 0u);
+  EXPECT_EQ(c.p.pendingSteps(), 0u);
   EXPECT_EQ(c.p.takePairs().size(), 4u);
 }
 
@@ -187,7 +187,7 @@ TEST(CommandFramePairer, IdsStartingAgainAreNotWaitedFor) {
   c.p.addStep(step(7, 100, 0.0, 1.0));
   c.p.addFrame(200, frame(2));
   c.p.addStep(step(1, 200, 1.0, 1.1));
-  EXPECT_EQ(c.p.pending(), 0u);
+  EXPECT_EQ(c.p.pendingSteps(), 0u);
   ASSERT_EQ(c.p.takePairs().size(), 1u);
 }
 
@@ -198,7 +198,7 @@ TEST(CommandFramePairer, EqualStampsAreTakenInIdOrderWithoutWaiting) {
   c.p.addFrame(200, frame(2));
   c.p.addStep(step(3, 200, 1.0, 1.0));  // a refused-like zero move stamped as step 2 (same image)
   c.p.addStep(step(2, 200, 1.0, 1.0));
-  EXPECT_EQ(c.p.pending(), 0u);  // 2 was already here: nothing to wait for
+  EXPECT_EQ(c.p.pendingSteps(), 0u);  // 2 was already here: nothing to wait for
   const auto pairs = c.p.takePairs();
   ASSERT_EQ(pairs.size(), 2u);
   EXPECT_EQ(pairs[0].step.id, 2u);

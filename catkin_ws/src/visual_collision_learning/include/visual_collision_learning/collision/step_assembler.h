@@ -59,7 +59,7 @@ class StepAssembler {
     pairer_.poll();
     collect();
   }
-  std::size_t pendingSteps() const { return pairer_.pending(); }
+  std::size_t pendingSteps() const { return pairer_.pendingSteps(); }
   void addBody(const BodyReading& body) {
     bodies_[body.id] = body;
     while (bodies_.size() > 64) bodies_.erase(bodies_.begin());

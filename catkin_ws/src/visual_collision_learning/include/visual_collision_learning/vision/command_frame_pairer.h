@@ -79,7 +79,7 @@ class CommandFramePairer {
   /// Lets a step that waits for the one before it go once its wait is over (no frame or step may come meanwhile).
   void poll() { resolve(); }
   /// Steps not yet paired or dropped: their frame, or the step before them, is on the way.
-  std::size_t pending() const { return pending_.size(); }
+  std::size_t pendingSteps() const { return pending_.size(); }
 
   /// Pairs completed since the last call, in stamp order.
   std::vector<Pair> takePairs() { return take(pairs_); }
