@@ -61,7 +61,7 @@ include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${BULLE
 # is the only one that reads ground truth. Adding a file to a module folder needs no edit here.
 set(VCL_MODULES common arm_interface sim vision jacobian collision planning experiment evaluation)
 set(VCL_common_LINKS ${OpenCV_LIBS})
-set(VCL_arm_interface_LINKS common)
+set(VCL_arm_interface_LINKS common ${OpenCV_LIBS})  # OpenCV: decoding a compressed camera
 set(VCL_sim_LINKS common ${OpenCV_LIBS} ${BULLET_LIBRARIES} ${OSMESA_LIBRARIES})
 set(VCL_vision_LINKS common ${OpenCV_LIBS})
 set(VCL_jacobian_LINKS common ${VISP_LIBRARIES})
@@ -97,6 +97,7 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/collision_conversions.cpp
   src/nodelets/collision_learner_nodelet.cpp
   src/nodelets/collision_params.cpp
+  src/nodelets/compressed_image_decoder_nodelet.cpp
   src/nodelets/evaluator_conversions.cpp
   src/nodelets/evaluator_nodelet.cpp
   src/nodelets/experiment_driver_nodelet.cpp
@@ -183,6 +184,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/distributed.test)
   add_rostest(test/rostest/live_params.test)
   add_rostest(test/rostest/real_arm.test)
+  add_rostest(test/rostest/real_arm.test ARGS compressed:=true)
 
   # Unset args: replay.launch and offline.launch need bag:=, the includes their results_dir.
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES IGNORE_UNSET_ARGS)

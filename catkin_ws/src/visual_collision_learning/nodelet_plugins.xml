@@ -62,4 +62,10 @@
     <description>Hands the manager's free malloc pages back to the system every period seconds (glibc otherwise
       keeps what each thread freed); the service ~trim does it at once.</description>
   </class>
+  <class name="visual_collision_learning/CompressedImageDecoder"
+         type="visual_collision_learning::CompressedImageDecoderNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>Decodes a camera's sensor_msgs/CompressedImage (JPEG or PNG, compressed_image_transport's format) on
+      compressed into sensor_msgs/Image on image: Debian 12 has no compressed transport plugin.</description>
+  </class>
 </library>

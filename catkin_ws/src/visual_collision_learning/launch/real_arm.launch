@@ -20,7 +20,8 @@
 
   <arg name="camera" default="camera/image_raw" doc="the camera's image topic (its base topic for other transports)"/>
   <arg name="camera_info" default="camera/camera_info"/>
-  <arg name="image_transport" default="raw" doc="raw, compressed, theora, ...: how the adapter subscribes to camera"/>
+  <arg name="image_transport" default="raw" doc="raw, compressed, theora, ...: how the adapter subscribes to camera (other than raw needs that image_transport plugin installed: Debian 12 has none; see camera_compressed)"/>
+  <arg name="camera_compressed" default="false" doc="true: the camera comes as sensor_msgs/CompressedImage (JPEG or PNG) on camera/compressed, decoded in the manager by CompressedImageDecoder (no transport plugin needed)"/>
   <arg name="joint_states" default="joint_states" doc="sensor_msgs/JointState of the arm"/>
   <arg name="controller" default="arm_controller" doc="a JointGroupPositionController: targets go to controller/command"/>
   <arg name="joint_names" default="[joint1, joint2]" doc="the arm's joints in MotorCommand order (YAML list)"/>
@@ -42,9 +43,14 @@
   <param name="body_tracker/joint_tolerance" value="$(arg still_threshold)"/>
 
   <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen" required="true"/>
+  <node if="$(arg camera_compressed)" pkg="nodelet" type="nodelet" name="camera_decoder"
+        args="load visual_collision_learning/CompressedImageDecoder $(arg manager) --no-bond" output="screen">
+    <remap from="compressed" to="$(arg camera)/compressed"/>
+    <remap from="image" to="$(arg camera)/decoded"/>
+  </node>
   <node pkg="nodelet" type="nodelet" name="position_command_adapter"
         args="load visual_collision_learning/PositionCommandAdapter $(arg manager) --no-bond" output="screen">
-    <remap from="camera/image" to="$(arg camera)"/>
+    <remap from="camera/image" to="$(eval camera + ('/decoded' if camera_compressed else ''))"/>
     <remap from="camera/camera_info" to="$(arg camera_info)"/>
     <remap from="joint_states" to="$(arg joint_states)"/>
     <remap from="position_command" to="$(arg controller)/command"/>

@@ -1,5 +1,6 @@
 // SIFT exactly once per frame: every later consumer (body detector, collision learner) reads `features`.
 // Several frames are SIFTed at once on a pool of workers; their features are published in the order the frames came.
+#include "camera_subscription.h"
 #include "feature_conversions.h"
 #include "input_checks.h"
 #include "latest_message.h"
@@ -91,6 +92,7 @@ void FeatureExtractorNodelet::onInit() {
     p.get("workers", config.workers);          // 0: the machine's cores
     p.get("max_pending", config.max_pending);  // 0: 2 * workers + 2
     p.get("image_transport", transport);
+    checkImageTransport(nh, transport, p.fullName("image_transport"));
     p.rejectUnknown();
     config.validate();
   } catch (const vision::ConfigError& e) {

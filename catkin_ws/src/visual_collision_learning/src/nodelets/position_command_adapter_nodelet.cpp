@@ -3,6 +3,7 @@
 // arm/step once the joint states show the motion ended, together with one camera image on stereo/left/image_raw
 // stamped as its StepResult (arm_interface::StepExecutor). The camera may stream at any rate and transport.
 #include "arm_interface_conversions.h"
+#include "camera_subscription.h"
 #include "param_reader.h"
 
 #include "visual_collision_learning/arm_interface/step_executor.h"
@@ -89,6 +90,7 @@ void PositionCommandAdapterNodelet::onInit() {
     p.get("timeout", config_.timeout);
     p.get("frame_timeout", config_.frame_timeout);
     p.get("image_transport", transport);
+    checkImageTransport(nh, transport, p.fullName("image_transport"));
     p.rejectUnknown();
     try {
       config_.validate();

@@ -4,12 +4,16 @@
 state driver (joint_states at a steady 50 Hz) and a streaming camera (camera/image_raw and camera/camera_info at
 15 Hz, each stamped when sent). The simulator lives under ~sim_ns; it renders once per command, so what goes out is
 its latest image and joint reading of the same render, never an image older than the readings. The readings carry
-encoder noise (~encoder_noise rad, seeded), as a real arm's do: two readings of a resting arm are never equal."""
+encoder noise (~encoder_noise rad, seeded), as a real arm's do: two readings of a resting arm are never equal.
+With ~compressed the camera streams only sensor_msgs/CompressedImage on camera/image_raw/compressed, JPEG at quality
+80 in compressed_image_transport's format ("rgb8; jpeg compressed bgr8"), as a camera on another machine would."""
+import io
 import random
 import threading
 
 import rospy
-from sensor_msgs.msg import CameraInfo, Image, JointState
+from PIL import Image as PilImage
+from sensor_msgs.msg import CameraInfo, CompressedImage, Image, JointState
 from std_msgs.msg import Float64MultiArray
 
 from visual_collision_learning.msg import MotorCommand
@@ -26,7 +30,12 @@ class PositionControllerShim:
         self.rng = random.Random(rospy.get_param('~seed', 5))
         self.command_pub = rospy.Publisher(sim + '/arm/command', MotorCommand, queue_size=10)
         self.joint_pub = rospy.Publisher('joint_states', JointState, queue_size=10)
-        self.image_pub = rospy.Publisher('camera/image_raw', Image, queue_size=2)
+        self.compressed = rospy.get_param('~compressed', False)
+        self.encoded = None  # (the render's image, its JPEG)
+        if self.compressed:
+            self.image_pub = rospy.Publisher('camera/image_raw/compressed', CompressedImage, queue_size=2)
+        else:
+            self.image_pub = rospy.Publisher('camera/image_raw', Image, queue_size=2)
         self.info_pub = rospy.Publisher('camera/camera_info', CameraInfo, queue_size=2)
         rospy.Subscriber(sim + '/joint_states', JointState, self.part('joints'), queue_size=10)
         rospy.Subscriber(sim + '/stereo/left/image_raw', Image, self.part('image'), queue_size=10)
@@ -78,14 +87,28 @@ class PositionControllerShim:
                 return
             i, c = self.current['image'], self.current['info']
             stamp = rospy.Time.now()
-        image = Image(height=i.height, width=i.width, encoding=i.encoding, is_bigendian=i.is_bigendian,
-                      step=i.step, data=i.data)
+        if self.compressed:
+            if self.encoded is None or self.encoded[0] is not i:  # once per render, not per tick
+                self.encoded = (i, self.jpeg(i))
+            e = self.encoded[1]
+            image = CompressedImage(format=e.format, data=e.data)
+        else:
+            image = Image(height=i.height, width=i.width, encoding=i.encoding, is_bigendian=i.is_bigendian,
+                          step=i.step, data=i.data)
         image.header.stamp, image.header.frame_id = stamp, 'camera_optical'
         info = CameraInfo(height=c.height, width=c.width, distortion_model=c.distortion_model, D=c.D, K=c.K, R=c.R,
                           P=c.P)
         info.header = image.header
         self.publish(self.info_pub, info)
         self.publish(self.image_pub, image)
+
+    @staticmethod
+    def jpeg(i):
+        if i.encoding != 'rgb8' or i.step != 3 * i.width:
+            raise ValueError('the shim compresses packed rgb8 only, got ' + i.encoding)
+        out = io.BytesIO()
+        PilImage.frombytes('RGB', (i.width, i.height), bytes(i.data)).save(out, format='JPEG', quality=80)
+        return CompressedImage(format='rgb8; jpeg compressed bgr8', data=out.getvalue())
 
 
 def main():

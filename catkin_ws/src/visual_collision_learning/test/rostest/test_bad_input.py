@@ -4,6 +4,7 @@ publishers and must be refused with a throttled error naming the nodelet, the to
 from /rosout), produce nothing (no features, no frame, no command), and leave the manager running with every nodelet
 loaded and answering good input."""
 import copy
+import io
 import threading
 import time
 import unittest
@@ -14,7 +15,8 @@ import rostest
 from geometry_msgs.msg import Vector3
 from nodelet.srv import NodeletList
 from rosgraph_msgs.msg import Log
-from sensor_msgs.msg import CameraInfo, Image
+from PIL import Image as PilImage
+from sensor_msgs.msg import CameraInfo, CompressedImage, Image
 
 from visual_collision_learning.msg import (BodyObservation, FeatureFrame, JacobianGrid, Keypoint, MotorCommand,
                                            Obstacle, ReachAction, ReachGoal, StepResult)
@@ -24,7 +26,7 @@ from launch_processes import TIME_SCALE
 TIMEOUT = 30.0 * TIME_SCALE
 NAN = float('nan')
 NODELETS = ['/simulator', '/feature_extractor', '/body_detector', '/body_tracker', '/jacobian_estimator',
-            '/collision_learner', '/planner', '/evaluator']
+            '/collision_learner', '/planner', '/evaluator', '/camera_decoder']
 # A refusal is throttled per call site (1 s): bad messages of one call site are sent farther apart than that.
 THROTTLE_GAP = 1.3
 
@@ -298,6 +300,37 @@ class BadInputTest(unittest.TestCase):
         self.assertEqual(result.steps, 0)
         with self.rec.cond:
             self.assertEqual(len(self.rec.commands), commands_before)
+
+    # ----------------------------------------------------------------------------------------- compressed camera
+
+    def test_9b_compressed_frames_that_do_not_decode_are_refused(self):
+        decoded = []
+        sub = rospy.Subscriber('camera/image_raw/decoded', Image, lambda m: decoded.append(m), queue_size=10)
+        pub = self.publisher('camera/image_raw/compressed', CompressedImage)
+        cases = [
+            (CompressedImage(format='rgb8; jpeg compressed bgr8', data=bytes(100)), '100 bytes that do not decode as jpeg'),
+            (CompressedImage(format='rgb8; jpeg compressed bgr8', data=b''), 'no data'),
+            (CompressedImage(format='16UC1; compressedDepth png', data=bytes(10)), 'depth stream'),
+            (CompressedImage(format='rgb8; theora', data=bytes(10)), 'names neither jpeg nor png'),
+        ]
+        for msg, why in cases:
+            msg.header.stamp = self.fresh_stamp()
+            pub.publish(msg)
+            self.expect_refused('/camera_decoder: ', 'compressed refused: ', why)
+            time.sleep(THROTTLE_GAP)
+        self.assertEqual(decoded, [], 'an image was published for a refused frame')
+        # The camera's own frame as compressed_image_transport sends it is decoded, in the camera's encoding.
+        good = self.rec.last_image
+        jpeg = io.BytesIO()
+        PilImage.frombytes('RGB', (good.width, good.height), bytes(good.data)).save(jpeg, format='JPEG', quality=80)
+        ok = CompressedImage(format='rgb8; jpeg compressed bgr8', data=jpeg.getvalue())
+        ok.header.stamp = self.fresh_stamp()
+        pub.publish(ok)
+        self.assertTrue(self.rec.wait(lambda: any(m.header.stamp == ok.header.stamp for m in decoded)),
+                        'a good JPEG after the bad ones was not decoded')
+        m = [m for m in decoded if m.header.stamp == ok.header.stamp][0]
+        self.assertEqual((m.width, m.height, m.encoding), (good.width, good.height, 'rgb8'))
+        sub.unregister()
 
     # ---------------------------------------------------------------------------------------------- afterwards
 

@@ -33,6 +33,19 @@ CASES = [
 ]
 
 
+def listen_to_rosout():
+    """The /rosout lines from now on (a list that fills) and the subscription. The nodelets log their ConfigError or
+    ParamError at FATAL level; rostest starts no rosout node, so there is no /rosout_agg. Returns once connected, so
+    that the logs of what comes next are not missed."""
+    from rosgraph_msgs.msg import Log
+    seen = []
+    sub = rospy.Subscriber('/rosout', Log, lambda m: seen.append(m.msg), queue_size=100)
+    deadline = rospy.get_time() + 10
+    while sub.get_num_connections() == 0 and rospy.get_time() < deadline:
+        rospy.sleep(0.05)
+    return seen, sub
+
+
 class BadParamsTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -75,14 +88,7 @@ class BadParamsTest(unittest.TestCase):
             self.assertTrue(self.unload(name='/' + name).success, name)
 
     def test_error_names_the_parameter(self):
-        # The nodelet logs the ConfigError/ParamError text at FATAL level; read it back from /rosout (rostest
-        # starts no rosout node, so there is no /rosout_agg).
-        from rosgraph_msgs.msg import Log
-        seen = []
-        sub = rospy.Subscriber('/rosout', Log, lambda m: seen.append(m.msg), queue_size=100)
-        deadline = rospy.get_time() + 10  # the subscription must connect before the logs are produced
-        while sub.get_num_connections() == 0 and rospy.get_time() < deadline:
-            rospy.sleep(0.05)
+        seen, sub = listen_to_rosout()
         for name, overrides, text in CASES:
             self.load_with(name + '_log', overrides)
         deadline = rospy.get_time() + 10
@@ -95,12 +101,7 @@ class BadParamsTest(unittest.TestCase):
                          (missing, len(seen), seen[-5:]))
 
     def test_heap_trim_refuses_a_bad_period_and_loads_a_good_one(self):
-        from rosgraph_msgs.msg import Log
-        seen = []
-        sub = rospy.Subscriber('/rosout', Log, lambda m: seen.append(m.msg), queue_size=100)
-        deadline = rospy.get_time() + 10
-        while sub.get_num_connections() == 0 and rospy.get_time() < deadline:
-            rospy.sleep(0.05)
+        seen, sub = listen_to_rosout()
 
         def load(name, period):
             rospy.set_param('/%s/period' % name, period)
@@ -130,6 +131,25 @@ class BadParamsTest(unittest.TestCase):
         self.assertTrue(any('trim_negative/period: must be > 0' in m for m in seen), seen[-5:])
         self.assertTrue(self.unload(name='/trim_good').success)
 
+    def test_camera_transport_that_is_not_installed_is_refused_naming_the_parameter_and_the_way_round(self):
+        seen, sub = listen_to_rosout()
+        rospy.set_param('/adapter_bad_transport', {'joint_names': ['joint1', 'joint2'], 'image_transport': 'no_such_transport',
+                                                   'arm': {'q_min': [0.0, 0.87], 'q_max': [0.87, 2.6]}})
+        try:
+            ok = self.load(name='/adapter_bad_transport', type='visual_collision_learning/PositionCommandAdapter',
+                           remap_source_args=[], remap_target_args=[], my_argv=[], bond_id="").success
+        except rospy.ServiceException:
+            ok = False
+        self.assertFalse(ok, 'the adapter loaded with an image transport that does not exist')
+        want = "adapter_bad_transport/image_transport: the image transport 'no_such_transport' is not installed"
+        deadline = rospy.get_time() + 10
+        while rospy.get_time() < deadline and not any(want in m and 'camera_compressed:=true' in m for m in seen):
+            rospy.sleep(0.1)
+        sub.unregister()
+        self.assertTrue(any(want in m and 'camera_compressed:=true' in m for m in seen), seen[-5:])
+        self.assertNotIn('/adapter_bad_transport', self.list().nodelets)
+
 
 if __name__ == '__main__':
     rostest.rosrun('visual_collision_learning', 'simulator_bad_params', BadParamsTest)
+
