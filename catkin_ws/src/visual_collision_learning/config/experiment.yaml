@@ -139,6 +139,8 @@ collision_learner:            # paper Sec. 3.3: switched state-transition models
   stamp_tolerance: 0.0        # [s] between a step and its image (a camera's latency on a real arm)
   recognizers: [consistent, paper]   # the first is the default; both run on every image
   emerged_since_last_move: false     # true: a push that cannot move is compared with the frame before the last move
+  emerged_every_step: false   # true: every step's frames compared for emerged features (their count, the debug
+                              # image); false: only where they are memorised, off the closed loop's path (~10 ms)
   switcher:
     sigma_px: 3.0             # scale of the prediction errors in the responsibilities
     account_threshold_px: 6.0 # a model accounts for a transition within this error; else one is created

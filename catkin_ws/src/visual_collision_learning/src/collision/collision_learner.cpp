@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -190,13 +191,14 @@ StepReport CollisionLearner::step(const StepInput& input) {
       (input.body_after.known && !input.body_after.position_px.allFinite())) {
     throw std::invalid_argument("CollisionLearner::step: a known body position is not finite");
   }
-  vision::MatchResult computed;
-  if (input.matches) {
-    checkMatches(*input.matches, input.before, input.after);
-  } else {
-    computed = matcher_.match(input.before, input.after);
-  }
-  const vision::MatchResult& matches = input.matches ? *input.matches : computed;
+  if (input.matches) checkMatches(*input.matches, input.before, input.after);
+  // Matched only when something needs it (emerged_every_step says why).
+  std::optional<vision::MatchResult> computed;
+  const auto matches = [&]() -> const vision::MatchResult& {
+    if (input.matches) return *input.matches;
+    if (!computed) computed = matcher_.match(input.before, input.after);
+    return *computed;
+  };
 
   StepReport report;
   report.measured_dq = input.q_after - input.q_before;
@@ -222,11 +224,11 @@ StepReport CollisionLearner::step(const StepInput& input) {
       report.observed_px = input.body_after.position_px;
     } else {
       const LocalMotionConfig& lm = config_.local_motion;
-      report.local_motion = observedBodyMotion(input.before, input.after, matches, x_t, lm.radius_px, lm.min_matches);
+      report.local_motion = observedBodyMotion(input.before, input.after, matches(), x_t, lm.radius_px, lm.min_matches);
       const double expected = report.predicted_motion_px.norm();
       if (have_jacobian && lm.veto_min_matches > 0 && expected > 0.0) {
         report.moved_as_predicted =
-            bodyMotionAsPredicted(input.before, input.after, matches, x_t, lm.radius_px, report.predicted_motion_px,
+            bodyMotionAsPredicted(input.before, input.after, matches(), x_t, lm.radius_px, report.predicted_motion_px,
                                   lm.veto_fraction * expected, lm.veto_min_matches);
       }
       if (report.moved_as_predicted.valid) {
@@ -265,9 +267,12 @@ StepReport CollisionLearner::step(const StepInput& input) {
   // last step in which it did (the paper's "features that emerge in this new transition for the first time").
   const bool moved = report.observation != ObservationSource::kNone &&
                      report.observed_motion_px.norm() >= config_.blocked.still_px;
-  if (!config_.emerged_since_last_move || moved || !last_moving_before_ ||
-      report.observation == ObservationSource::kNone) {
-    report.emerged = emergedFeatures(input.after, matches);
+  report.emerged_counted = config_.emerged_every_step || report.learned;
+  if (!report.emerged_counted) {
+    // Nothing memorised and nobody asked: no comparison.
+  } else if (!config_.emerged_since_last_move || moved || !last_moving_before_ ||
+             report.observation == ObservationSource::kNone) {
+    report.emerged = emergedFeatures(input.after, matches());
   } else {
     report.emerged = emergedFeatures(input.after, matcher_.match(*last_moving_before_, input.after));
     report.emerged_since_earlier_frame = true;

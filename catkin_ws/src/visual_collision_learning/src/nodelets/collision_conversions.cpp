@@ -68,6 +68,7 @@ CollisionStatePtr toCollisionState(const collision::StepReport& r, const std_msg
   m->joints_moved = !r.joints_blocked;
   m->body_position.x = r.body_tracked.known ? r.body_tracked.position_px.x() : std::nan("");
   m->body_position.y = r.body_tracked.known ? r.body_tracked.position_px.y() : std::nan("");
+  m->emerged_counted = r.emerged_counted;
   m->emerged = static_cast<std::uint32_t>(r.emerged.size());
   m->noise_filtered = static_cast<std::uint32_t>(r.filtered.dropped.size());
   m->memorised = static_cast<std::uint32_t>(r.memorised.size());

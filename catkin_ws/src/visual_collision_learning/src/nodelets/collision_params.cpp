@@ -52,6 +52,7 @@ collision::CollisionLearnerConfig readCollisionLearnerConfig(ParamReader& p) {
   scene.rejectUnknown();
   p.get("recognizers", c.recognizers);
   p.get("emerged_since_last_move", c.emerged_since_last_move);
+  p.get("emerged_every_step", c.emerged_every_step);
   c.validate();
   return c;
 }

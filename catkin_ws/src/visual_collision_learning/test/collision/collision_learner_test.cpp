@@ -313,8 +313,32 @@ TEST(CollisionLearner, RecognitionOnlyRunsLoadTheMemoryAndNeverChangeIt) {
   fs::remove_all(dir);
 }
 
+TEST(CollisionLearner, FramesAreComparedOnlyWhereTheEmergedFeaturesAreWanted) {
+  // A free step whose body was found needs no matching: by default nothing is compared (the closed loop waits).
+  collision::StepInput free = input(kBackground + kArm, kBackground + shifted(kArm, 10, 0) + kContact, {0.1, 0.0});
+  free.body_before = at(100, 100);
+  free.body_after = at(110, 100);
+  collision::CollisionLearner lazy(collision::CollisionLearnerConfig(), uniformGrid(), noiseStore());
+  const collision::StepReport r = lazy.step(free);
+  ASSERT_TRUE(r.evaluated) << r.reason;
+  EXPECT_FALSE(r.emerged_counted);
+  EXPECT_TRUE(r.emerged.empty());
+  // Asked for every step, the same step counts what appeared (the contact marks matched nothing before).
+  collision::CollisionLearnerConfig every;
+  every.emerged_every_step = true;
+  collision::CollisionLearner eager(every, uniformGrid(), noiseStore());
+  const collision::StepReport e = eager.step(free);
+  EXPECT_TRUE(e.emerged_counted);
+  EXPECT_EQ(e.emerged, indicesOf(frame(kBackground + shifted(kArm, 10, 0) + kContact), {20, 21, 22}));
+  // Either way the verdicts are the same.
+  EXPECT_EQ(r.blocked, e.blocked);
+  EXPECT_EQ(r.responsible_model, e.responsible_model);
+}
+
 TEST(CollisionLearner, GivenMatchesAreUsedAndCheckedBeforeAnythingChanges) {
-  collision::CollisionLearner learner(collision::CollisionLearnerConfig(), uniformGrid(), noiseStore());
+  collision::CollisionLearnerConfig config;
+  config.emerged_every_step = true;  // so that the given matches show in emerged
+  collision::CollisionLearner learner(config, uniformGrid(), noiseStore());
   collision::StepInput free = input(kBackground + kArm, kBackground + shifted(kArm, 10, 0), {0.1, 0.0});
   free.body_before = at(100, 100);
   free.body_after = at(110, 100);

@@ -64,6 +64,11 @@ struct CollisionLearnerConfig {
   /// did (with an arm that stops at the contact, the push that cannot move then learns what came with the
   /// move into contact). Measured both ways (see the README): true memorised ~20x more and raised false alarms.
   bool emerged_since_last_move = false;
+  /// true: every step compares its frames for the emerged features (their count in collision_state, drawn on the
+  /// debug image). false: only a step that memorises does (blocked, learning on) and one whose body must be seen
+  /// in the matches. The comparison of two ~3000-keypoint frames (~10 ms) would otherwise sit on the closed loop's
+  /// path: the planner waits for each step's collision_state before its next command.
+  bool emerged_every_step = false;
   /// Beyond the paper ("emerge ... for the first time"): emerged features already seen at their place in a frame
   /// the arm left freely are dropped before memorising (SceneMemory).
   SceneMemoryConfig scene_memory;
@@ -138,6 +143,7 @@ struct StepReport {
   /// After-keypoints unmatched in this step's before frame; with emerged_since_last_move, in the before frame of
   /// the last step in which the body moved when it did not move in this one.
   std::vector<int> emerged;
+  bool emerged_counted = false;  ///< the frames were compared: emerged is meaningful (emerged_every_step, or learned)
   bool emerged_since_earlier_frame = false;  ///< emerged was taken against an earlier frame than this step's before
   EmergedFilterResult filtered;  ///< emerged split into kept / dropped (only computed on a learning step)
   std::vector<int> memorised;    ///< kept features actually added (not duplicates)
