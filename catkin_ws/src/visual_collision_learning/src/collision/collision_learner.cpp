@@ -267,13 +267,14 @@ StepReport CollisionLearner::step(const StepInput& input) {
   // last step in which it did (the paper's "features that emerge in this new transition for the first time").
   const bool moved = report.observation != ObservationSource::kNone &&
                      report.observed_motion_px.norm() >= config_.blocked.still_px;
-  report.emerged_counted = config_.emerged_every_step || report.learned;
-  if (!report.emerged_counted) {
-    // Nothing memorised and nobody asked: no comparison.
-  } else if (!config_.emerged_since_last_move || moved || !last_moving_before_ ||
-             report.observation == ObservationSource::kNone) {
+  const bool against_before = !config_.emerged_since_last_move || moved || !last_moving_before_ ||
+                              report.observation == ObservationSource::kNone;
+  // Counted where they are memorised from, when asked, and for free where this step's frames were matched anyway.
+  report.emerged_counted = config_.emerged_every_step || report.learned ||
+                           (against_before && (input.matches.has_value() || computed.has_value()));
+  if (report.emerged_counted && against_before) {
     report.emerged = emergedFeatures(input.after, matches());
-  } else {
+  } else if (report.emerged_counted) {
     report.emerged = emergedFeatures(input.after, matcher_.match(*last_moving_before_, input.after));
     report.emerged_since_earlier_frame = true;
   }

@@ -14,8 +14,9 @@ namespace visual_collision_learning {
 /// The `arm/step` input of a learner that pairs steps with frames (vision::CommandFramePairer, or
 /// collision::StepAssembler around one): steps that pass input_checks.h go to `pairing.addStep` and, because a step
 /// that waits for the one before it (out of order in transit) must be let go by time even when nothing else
-/// arrives, a steady timer polls the pairing while a step waits. Both run under `mutex`, then call `progress`.
-/// `problem` (optional) refuses further steps: what it says, if anything, is logged like input_checks.h's problems.
+/// arrives, a steady timer polls the pairing while a step waits. Both feed the pairing and call `progress` under
+/// `mutex`. `problem` (optional) is a further check a step must pass (like input_checks.h's, it names what is wrong
+/// or says ""); it runs before the lock, so it must read nothing but the step.
 template <typename Pairing>
 class StepFeed {
  public:

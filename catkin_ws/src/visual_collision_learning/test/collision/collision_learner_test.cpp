@@ -130,6 +130,7 @@ TEST(CollisionLearner, FreeStepThenBlockedStepsThenRecognition) {
   EXPECT_NEAR(r1.switching.errors[0], 0.0, 1e-9);
   EXPECT_NEAR(r1.predicted_motion_px.x(), 10.0, 1e-9);
   EXPECT_EQ(r1.observation, collision::ObservationSource::kBodyDetector);
+  EXPECT_FALSE(r1.emerged_counted);  // the body was found and nothing is memorised: the frames are not compared
   EXPECT_TRUE(r1.emerged.empty());
   EXPECT_FALSE(r1.learned);
   EXPECT_EQ(r1.model_names, (std::vector<std::string>{"jacobian"}));
@@ -333,6 +334,14 @@ TEST(CollisionLearner, FramesAreComparedOnlyWhereTheEmergedFeaturesAreWanted) {
   // Either way the verdicts are the same.
   EXPECT_EQ(r.blocked, e.blocked);
   EXPECT_EQ(r.responsible_model, e.responsible_model);
+  // Without a found body the matches give its motion: the frames are compared anyway, and what emerged is counted.
+  collision::StepInput unseen = free;
+  unseen.body_after = collision::BodyEstimate();
+  collision::CollisionLearner lazy_unseen(collision::CollisionLearnerConfig(), uniformGrid(), noiseStore());
+  const collision::StepReport u = lazy_unseen.step(unseen);
+  EXPECT_EQ(u.observation, collision::ObservationSource::kVetoMotion);  // the matches that moved as predicted
+  EXPECT_TRUE(u.emerged_counted);
+  EXPECT_EQ(u.emerged, e.emerged);
 }
 
 TEST(CollisionLearner, GivenMatchesAreUsedAndCheckedBeforeAnythingChanges) {

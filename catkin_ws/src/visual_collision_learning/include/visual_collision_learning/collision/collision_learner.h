@@ -65,9 +65,10 @@ struct CollisionLearnerConfig {
   /// move into contact). Measured both ways (see the README): true memorised ~20x more and raised false alarms.
   bool emerged_since_last_move = false;
   /// true: every step compares its frames for the emerged features (their count in collision_state, drawn on the
-  /// debug image). false: only a step that memorises does (blocked, learning on) and one whose body must be seen
-  /// in the matches. The comparison of two ~3000-keypoint frames (~10 ms) would otherwise sit on the closed loop's
-  /// path: the planner waits for each step's collision_state before its next command.
+  /// debug image). false: only a step that memorises does (blocked, learning on), and one whose frames were matched
+  /// anyway (given matches, or the body read from the matches because none was found). The comparison of two
+  /// ~3000-keypoint frames (~10 ms) would otherwise sit on the closed loop's path: the planner waits for each
+  /// step's collision_state before its next command.
   bool emerged_every_step = false;
   /// Beyond the paper ("emerge ... for the first time"): emerged features already seen at their place in a frame
   /// the arm left freely are dropped before memorising (SceneMemory).
@@ -158,7 +159,8 @@ struct StepReport {
 /// The collision learner of paper §3.3 (ROS-free; the CollisionLearner nodelet wraps it).
 ///
 /// Each step():
-/// 1. matches before -> after (unless given) and lists the emerged features (unmatched after-keypoints);
+/// 1. matches before -> after when needed (given matches are used as they are; see emerged_every_step) and lists
+///    the emerged features (unmatched after-keypoints) where they are counted;
 /// 2. with x(t) known: predicted motion J(q_before) dq_commanded (Eq. 5); observed x(t + dt) = the body detector's
 ///    position when found, else x(t) + the median motion of the matches around x(t) (or of those that moved as
 ///    predicted, when enough did: LocalMotionConfig);
