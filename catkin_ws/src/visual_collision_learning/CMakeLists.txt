@@ -184,7 +184,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/distributed.test)
   add_rostest(test/rostest/live_params.test)
   add_rostest(test/rostest/real_arm.test)
-  add_rostest(test/rostest/real_arm.test ARGS compressed:=true)
+  add_rostest(test/rostest/real_arm.test ARGS compressed:=true results_dir:=/tmp/vcl_real_arm_compressed_test)
 
   # Unset args: replay.launch and offline.launch need bag:=, the includes their results_dir.
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES IGNORE_UNSET_ARGS)

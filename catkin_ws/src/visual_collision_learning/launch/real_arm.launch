@@ -35,6 +35,9 @@
   <arg name="refused_phases" value="$(eval ', '.join(p.strip() for p in phases.split(',') if p.strip() in ('all', 'collision_learning', 'avoidance')))"/>
   <arg name="phase_check" value="$(eval '' if refused_phases == '' else int('real_arm.launch refuses phases:=' + refused_phases + ': collision_learning and avoidance need the simulator (they place boxes through sim/set_obstacles); a real arm runs body_acquisition, jacobian_learning, reaching'))"/>
 
+  <!-- camera_compressed decodes the stream itself and hands the adapter raw images: another transport on top of it
+       would look for <camera>/decoded/<transport>, which nobody publishes. -->
+  <arg name="transport_check" value="$(eval '' if not camera_compressed or image_transport == 'raw' else int('real_arm.launch: camera_compressed:=true decodes the camera itself; leave image_transport at raw (got ' + image_transport + ')'))"/>
   <env name="ROSCONSOLE_STDOUT_LINE_BUFFERED" value="1"/>
   <rosparam command="load" file="$(arg config)"/>
   <!-- A real arm's next command starts from a fresh reading, not the one its last answer gave: the learners' pairing
@@ -56,7 +59,7 @@
     <remap from="position_command" to="$(arg controller)/command"/>
     <rosparam command="load" file="$(arg arm)"/>
     <rosparam param="joint_names" subst_value="true">$(arg joint_names)</rosparam>
-    <param name="image_transport" value="$(arg image_transport)"/>
+    <param name="image_transport" value="$(eval 'raw' if camera_compressed else image_transport)"/>
     <param name="position_tolerance" value="$(arg position_tolerance)"/>
     <param name="still_threshold" value="$(arg still_threshold)"/>
     <param name="settle_time" value="$(arg settle_time)"/>

@@ -49,24 +49,29 @@ DecodedImage decodeCompressedImage(const std::string& format, const std::vector<
   }
   DecodedImage out;
   const int channels = decoded.channels();
-  if (original == "mono8" || (original.empty() && channels == 1)) {
+  if (original == "mono8" || channels == 1) {  // a one-channel stream stays grey, whatever it was called
     out.encoding = "mono8";
     if (channels == 1) out.image = decoded;
     else cv::cvtColor(decoded, out.image, channels == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
     return out;
   }
-  // OpenCV decodes colour as BGR: rgb8 (and rgba8) cameras get theirs back, everything else bgr8.
+  if (channels != 3 && channels != 4) {
+    throw std::invalid_argument("a decoded image of " + std::to_string(channels) + " channels");
+  }
+  // The bytes' channel order is what the format says was compressed ("... compressed rgb8" or "bgr8");
+  // compressed_image_transport writes bgr8, and a bare "jpeg" / "png" is OpenCV's BGR.
+  const std::string compressed_as =
+      f.find("compressed") == std::string::npos ? "" : trimmed(f.substr(f.find("compressed") + 10));
+  const bool data_rgb = compressed_as.rfind("rgb", 0) == 0;
+  // The camera's own order back: rgb8 (and rgba8) cameras get rgb8, everything else bgr8.
   const bool rgb = original == "rgb8" || original == "rgba8";
   out.encoding = rgb ? "rgb8" : "bgr8";
-  if (channels == 1) {
-    cv::cvtColor(decoded, out.image, rgb ? cv::COLOR_GRAY2RGB : cv::COLOR_GRAY2BGR);
-  } else if (channels == 4) {
-    cv::cvtColor(decoded, out.image, rgb ? cv::COLOR_BGRA2RGB : cv::COLOR_BGRA2BGR);
-  } else if (channels == 3) {
-    if (rgb) cv::cvtColor(decoded, out.image, cv::COLOR_BGR2RGB);
-    else out.image = decoded;
+  if (channels == 4) {
+    cv::cvtColor(decoded, out.image, rgb == data_rgb ? cv::COLOR_BGRA2BGR : cv::COLOR_BGRA2RGB);
+  } else if (rgb != data_rgb) {
+    cv::cvtColor(decoded, out.image, cv::COLOR_BGR2RGB);  // a swap of channels 0 and 2, either way
   } else {
-    throw std::invalid_argument("a decoded image of " + std::to_string(channels) + " channels");
+    out.image = decoded;
   }
   return out;
 }

@@ -70,6 +70,30 @@ TEST(CompressedImage, BgrAndBareFormatsGiveBgr8) {
   }
 }
 
+TEST(CompressedImage, BytesCompressedAsRgbAreReadAsRgb) {
+  // A publisher that encoded the rgb8 buffer as it was (the bytes in R, G, B order) and says so.
+  const cv::Mat rgb = rgbFrame();
+  std::vector<std::uint8_t> bytes;
+  ASSERT_TRUE(cv::imencode(".png", rgb, bytes));
+  const ai::DecodedImage as_rgb = ai::decodeCompressedImage("rgb8; png compressed rgb8", bytes);
+  EXPECT_EQ(as_rgb.encoding, "rgb8");
+  EXPECT_EQ(cv::norm(as_rgb.image, rgb, cv::NORM_INF), 0.0);
+  const ai::DecodedImage as_bgr = ai::decodeCompressedImage("bgr8; png compressed rgb8", bytes);
+  EXPECT_EQ(as_bgr.encoding, "bgr8");
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  EXPECT_EQ(cv::norm(as_bgr.image, bgr, cv::NORM_INF), 0.0);
+}
+
+TEST(CompressedImage, OneChannelStreamsAreMonoWhateverTheirName) {
+  cv::Mat grey(6, 8, CV_8UC1, cv::Scalar(77));
+  std::vector<std::uint8_t> bytes;
+  ASSERT_TRUE(cv::imencode(".png", grey, bytes));
+  const ai::DecodedImage d = ai::decodeCompressedImage("8UC1; png compressed mono8", bytes);
+  EXPECT_EQ(d.encoding, "mono8");
+  EXPECT_EQ(d.image.type(), CV_8UC1);
+}
+
 TEST(CompressedImage, MonoStaysMono) {
   cv::Mat grey(10, 12, CV_8UC1, cv::Scalar(90));
   grey(cv::Rect(0, 0, 6, 10)).setTo(cv::Scalar(30));

@@ -306,6 +306,10 @@ class BadInputTest(unittest.TestCase):
     def test_9b_compressed_frames_that_do_not_decode_are_refused(self):
         decoded = []
         sub = rospy.Subscriber('camera/image_raw/decoded', Image, lambda m: decoded.append(m), queue_size=10)
+        deadline = time.time() + TIMEOUT  # connected before anything is sent, or "nothing published" proves nothing
+        while sub.get_num_connections() < 1 and time.time() < deadline:
+            time.sleep(0.05)
+        self.assertGreaterEqual(sub.get_num_connections(), 1, 'camera_decoder never published camera/image_raw/decoded')
         pub = self.publisher('camera/image_raw/compressed', CompressedImage)
         cases = [
             (CompressedImage(format='rgb8; jpeg compressed bgr8', data=bytes(100)), '100 bytes that do not decode as jpeg'),

@@ -17,8 +17,9 @@ struct DecodedImage {
 };
 
 /// Decodes `data` as compressed_image_transport writes it. `format` is its "<encoding>; jpeg compressed <bgr8|mono8>"
-/// (or png), or the older bare "jpeg" / "png". The result keeps the camera's own encoding when it is mono8, rgb8 or
-/// bgr8 (rgba8 / bgra8 lose alpha; others become bgr8 or mono8 by their channels).
+/// (or png; the bytes' channel order is the one after "compressed", BGR when none is named), or the older bare
+/// "jpeg" / "png". The result keeps the camera's own encoding when it is mono8, rgb8 or bgr8 (rgba8 / bgra8 lose
+/// alpha); a one-channel stream is mono8 whatever its name, other colour ones bgr8.
 /// @throws std::invalid_argument naming the problem: no data, a depth stream (compressedDepth), a codec other than
 /// jpeg or png, bytes that do not decode, or a decoded image that is not 8-bit.
 DecodedImage decodeCompressedImage(const std::string& format, const std::vector<std::uint8_t>& data);
