@@ -54,7 +54,11 @@ else:
     if cache:
         pickle.dump(rec, open(cache, 'wb'))
 ids = sorted(rec)
-sw = rec[ids[0]]['switches']; on = min(k for k, v in sw.items() if v); off = max(k for k, v in sw.items() if not v)
+sw = rec[ids[0]]['switches']
+if not any(sw.values()) or all(sw.values()):
+    sys.exit('the bag holds no learning switch on and off (collision_learner/learning): not a collision_learning run')
+on = min(k for k, v in sw.items() if v)  # the first learning period (the phase has one)
+off = min(k for k, v in sw.items() if not v and k > on)
 def sets():
     L, A, B = [], [], []
     for i in ids:
@@ -80,10 +84,13 @@ R = 80
 P, N = [], []
 for a, b in zip(L, L[1:]):
     c = rec[b]['cs']
-    if not c or not c['assessed']: continue
+    # b must be the push right after posture a (not a repositioning, nor a step lost from the bag).
+    if b != a + 1 or not c or not c['assessed'] or not rec[a]['cs']: continue
     (P if c['blocked'] else N).append(a)
 def near_de(i):
-    r = rec[i]; idx = near(r, r['cs']['body'], R); return r['de'][idx]
+    r = rec[i]
+    if not r['cs']: return np.zeros((0, 128), np.float32)
+    return r['de'][near(r, r['cs']['body'], R)]
 neg = np.concatenate([near_de(i) for i in N]); pos = np.concatenate([near_de(i) for i in P])
 print('P frames', len(P), 'N frames', len(N), 'pos', len(pos), 'neg', len(neg)); sys.stdout.flush()
 bf = cv2.BFMatcher(cv2.NORM_L2)
