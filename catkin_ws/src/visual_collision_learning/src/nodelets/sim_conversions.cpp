@@ -51,19 +51,23 @@ sensor_msgs::CameraInfoPtr toCameraInfo(const sim::StereoRig& rig, const std_msg
   return info;
 }
 
-RenderedFrame renderToMessages(sim::Simulator& simulator, const std_msgs::Header& header) {
+RenderedFrame frameMessages(const sim::Simulator& simulator, const std_msgs::Header& header) {
   const int w = simulator.rig().left.width, h = simulator.rig().left.height;
   RenderedFrame f;
   f.left = makeImage(header, w, h, sensor_msgs::image_encodings::RGB8, 3);
   f.right = makeImage(header, w, h, sensor_msgs::image_encodings::RGB8, 3);
   f.depth = makeImage(header, w, h, sensor_msgs::image_encodings::TYPE_32FC1, 4);
   f.labels = makeImage(header, w, h, sensor_msgs::image_encodings::MONO8, 1);
-  sim::StereoFrame frame;
-  frame.left_rgb = wrapImage(*f.left, CV_8UC3);
-  frame.right_rgb = wrapImage(*f.right, CV_8UC3);
-  frame.depth = wrapImage(*f.depth, CV_32FC1);
-  frame.labels = wrapImage(*f.labels, CV_8UC1);
-  simulator.render(frame);
+  f.views.left_rgb = wrapImage(*f.left, CV_8UC3);
+  f.views.right_rgb = wrapImage(*f.right, CV_8UC3);
+  f.views.depth = wrapImage(*f.depth, CV_32FC1);
+  f.views.labels = wrapImage(*f.labels, CV_8UC1);
+  return f;
+}
+
+RenderedFrame renderToMessages(sim::Simulator& simulator, const std_msgs::Header& header) {
+  RenderedFrame f = frameMessages(simulator, header);
+  simulator.render(f.views);
   return f;
 }
 

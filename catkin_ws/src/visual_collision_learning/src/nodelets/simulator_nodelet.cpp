@@ -116,8 +116,13 @@ void SimulatorNodelet::publishFrame(const ros::Time& stamp) {
   std_msgs::Header header;
   header.stamp = stamp;
   header.frame_id = left_frame_;
-  const RenderedFrame f = renderToMessages(*sim_, header);
+  RenderedFrame f = frameMessages(*sim_, header);
   sensor_msgs::ImagePtr left = f.left, right = f.right, depth = f.depth, labels = f.labels;
+  // The left camera first: SIFT starts on it while the right one is drawn (the closed loop waits for SIFT).
+  sim_->renderLeft(f.views);
+  left_info_pub_.publish(sensor_msgs::CameraInfoConstPtr(toCameraInfo(sim_->rig(), header, false)));
+  left_image_pub_.publish(sensor_msgs::ImageConstPtr(left));
+  sim_->renderRight(f.views);
 
   const sim::JointVector& q = sim_->q();
   sensor_msgs::JointStatePtr joints = boost::make_shared<sensor_msgs::JointState>();
@@ -130,9 +135,7 @@ void SimulatorNodelet::publishFrame(const ros::Time& stamp) {
                       toTransform(poses.link1.inverse() * poses.link2, "link1", "link2", stamp),
                       toTransform(poses.link2.inverse() * poses.tool, "link2", "tool", stamp)});
 
-  left_image_pub_.publish(sensor_msgs::ImageConstPtr(left));
   right_image_pub_.publish(sensor_msgs::ImageConstPtr(right));
-  left_info_pub_.publish(sensor_msgs::CameraInfoConstPtr(toCameraInfo(sim_->rig(), header, false)));
   right_info_pub_.publish(sensor_msgs::CameraInfoConstPtr(toCameraInfo(sim_->rig(), header, true)));
   depth_pub_.publish(sensor_msgs::ImageConstPtr(depth));
   if (publish_ground_truth_) labels_pub_.publish(sensor_msgs::ImageConstPtr(labels));

@@ -229,20 +229,27 @@ void Simulator::addNoise(cv::Mat& rgb, std::uint64_t stream) {
 }
 
 void Simulator::render(StereoFrame& frame) {
+  renderLeft(frame);
+  renderRight(frame);
+}
+
+void Simulator::renderLeft(StereoFrame& frame) {
   for (std::size_t i = 0; i < collision_->obstacles().size(); ++i) obstacleTexture(i);
   // The table never moves: it was rendered once per camera, and only what stands on it is drawn now.
-  const std::vector<RenderBox> boxes = foregroundBoxes();
   RenderTarget left{frame.left_rgb, frame.depth, frame.labels};
   if (left.depth.empty()) left.depth.create(rig_.left.height, rig_.left.width, CV_32FC1);
   if (left.labels.empty()) left.labels.create(rig_.left.height, rig_.left.width, CV_8UC1);
-  renderer_->render(boxes, rig_.left, left, &backdrop_left_);
-  RenderTarget right{frame.right_rgb, cv::Mat(), cv::Mat()};
-  renderer_->render(boxes, rig_.right, right, &backdrop_right_);
+  renderer_->render(foregroundBoxes(), rig_.left, left, &backdrop_left_);
   frame.left_rgb = left.rgb;
   frame.depth = left.depth;
   frame.labels = left.labels;
-  frame.right_rgb = right.rgb;
   addNoise(frame.left_rgb, 2 * frames_rendered_);
+}
+
+void Simulator::renderRight(StereoFrame& frame) {
+  RenderTarget right{frame.right_rgb, cv::Mat(), cv::Mat()};
+  renderer_->render(foregroundBoxes(), rig_.right, right, &backdrop_right_);
+  frame.right_rgb = right.rgb;
   addNoise(frame.right_rgb, 2 * frames_rendered_ + 1);
   ++frames_rendered_;
 }

@@ -340,6 +340,24 @@ TEST(OffscreenRenderer, SameSeedsGiveIdenticalBytes) {
   EXPECT_EQ(std::memcmp(fa.depth.data, fb.depth.data, fa.depth.total() * fa.depth.elemSize()), 0);
 }
 
+TEST(OffscreenRenderer, LeftThenRightIsTheWholeRenderByteForByte) {
+  // The simulator nodelet hands the left camera on before drawing the right: the same frames, noise included.
+  SceneConfig noisy = knownScene();
+  noisy.pixel_noise_stddev = 3.0;
+  Simulator a(noisy), b(noisy);
+  for (int frame = 0; frame < 2; ++frame) {  // the second frame: each camera's noise stream moves on
+    StereoFrame fa, fb;
+    a.render(fa);
+    b.renderLeft(fb);
+    EXPECT_EQ(cv::norm(fa.left_rgb, fb.left_rgb, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(fa.labels, fb.labels, cv::NORM_INF), 0.0);
+    EXPECT_EQ(std::memcmp(fa.depth.data, fb.depth.data, fa.depth.total() * fa.depth.elemSize()), 0);
+    b.renderRight(fb);
+    EXPECT_EQ(cv::norm(fa.right_rgb, fb.right_rgb, cv::NORM_INF), 0.0);
+    EXPECT_EQ(a.framesRendered(), b.framesRendered());
+  }
+}
+
 TEST(OffscreenRenderer, RendersTheSameFromAnotherThread) {
   // The OSMesa context is released after every call, so a worker thread may render next.
   Simulator sim(knownScene());

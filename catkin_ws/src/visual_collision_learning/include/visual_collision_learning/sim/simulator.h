@@ -66,8 +66,13 @@ class Simulator {
   /// overlaps the arm's current posture; the old obstacles then stay.
   bool setObstacles(const std::vector<Box>& obstacles, std::string* message);
 
-  /// Renders both cameras, depth and labels for the current posture.
+  /// Renders both cameras, depth and labels for the current posture: renderLeft() then renderRight().
   void render(StereoFrame& frame);
+  /// The first half of render(): the left camera with its depth and labels (what the learners read), so that it
+  /// can be handed on before the right camera is drawn. Call renderRight() on the same frame before the next one.
+  void renderLeft(StereoFrame& frame);
+  /// The second half: the right camera; counts the frame.
+  void renderRight(StereoFrame& frame);
 
   const JointVector& q() const { return q_; }
   ArmPoses poses() const { return kinematics_.poses(q_); }
