@@ -65,12 +65,6 @@ RenderedFrame frameMessages(const sim::Simulator& simulator, const std_msgs::Hea
   return f;
 }
 
-RenderedFrame renderToMessages(sim::Simulator& simulator, const std_msgs::Header& header) {
-  RenderedFrame f = frameMessages(simulator, header);
-  simulator.render(f.views);
-  return f;
-}
-
 sim::StepOutcome stepFromMessage(sim::Simulator& simulator, const MotorCommand& command) {
   if (command.mode != MotorCommand::RELATIVE && command.mode != MotorCommand::ABSOLUTE) {
     sim::StepOutcome refused;

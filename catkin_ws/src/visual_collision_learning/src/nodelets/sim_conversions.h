@@ -32,16 +32,14 @@ geometry_msgs::TransformStamped toTransform(const Eigen::Isometry3d& pose, const
 /// the ROS stereo convention (stereo_image_proc computes correct disparity from it).
 sensor_msgs::CameraInfoPtr toCameraInfo(const sim::StereoRig& rig, const std_msgs::Header& header, bool right);
 
-/// One render into the message buffers (no copy): left and right rgb8, depth 32FC1 [m], labels mono8.
-/// The messages of one frame, with the simulator's views of their buffers (it draws straight into them).
+/// The messages of one frame, left and right rgb8, depth 32FC1 [m], labels mono8, with the simulator's views of
+/// their buffers (it draws straight into them: no copy).
 struct RenderedFrame {
   sensor_msgs::ImagePtr left, right, depth, labels;
   sim::StereoFrame views;
 };
 /// Allocates the messages of a frame, stamped by `header`, for Simulator::renderLeft / renderRight on `views`.
 RenderedFrame frameMessages(const sim::Simulator& simulator, const std_msgs::Header& header);
-/// frameMessages, rendered whole.
-RenderedFrame renderToMessages(sim::Simulator& simulator, const std_msgs::Header& header);
 
 /// Runs one MotorCommand; an unknown mode is refused (nothing moves) as the core refuses bad values.
 sim::StepOutcome stepFromMessage(sim::Simulator& simulator, const MotorCommand& command);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace visual_collision_learning {
 namespace sim {
@@ -234,6 +235,7 @@ void Simulator::render(StereoFrame& frame) {
 }
 
 void Simulator::renderLeft(StereoFrame& frame) {
+  if (right_pending_) throw std::logic_error("Simulator::renderLeft: the last frame's renderRight() has not run");
   for (std::size_t i = 0; i < collision_->obstacles().size(); ++i) obstacleTexture(i);
   // The table never moves: it was rendered once per camera, and only what stands on it is drawn now.
   RenderTarget left{frame.left_rgb, frame.depth, frame.labels};
@@ -244,14 +246,17 @@ void Simulator::renderLeft(StereoFrame& frame) {
   frame.depth = left.depth;
   frame.labels = left.labels;
   addNoise(frame.left_rgb, 2 * frames_rendered_);
+  right_pending_ = true;
 }
 
 void Simulator::renderRight(StereoFrame& frame) {
+  if (!right_pending_) throw std::logic_error("Simulator::renderRight: no renderLeft() before it");
+  right_pending_ = false;  // whatever happens next, the next frame starts with renderLeft()
   RenderTarget right{frame.right_rgb, cv::Mat(), cv::Mat()};
   renderer_->render(foregroundBoxes(), rig_.right, right, &backdrop_right_);
   frame.right_rgb = right.rgb;
-  addNoise(frame.right_rgb, 2 * frames_rendered_ + 1);
-  ++frames_rendered_;
+  ++frames_rendered_;  // first: a failed right render must not make the next left one repeat this noise
+  addNoise(frame.right_rgb, 2 * frames_rendered_ - 1);
 }
 
 }  // namespace sim

@@ -356,6 +356,13 @@ TEST(OffscreenRenderer, LeftThenRightIsTheWholeRenderByteForByte) {
     EXPECT_EQ(cv::norm(fa.right_rgb, fb.right_rgb, cv::NORM_INF), 0.0);
     EXPECT_EQ(a.framesRendered(), b.framesRendered());
   }
+  // Out of turn: refused, and the turn is kept.
+  StereoFrame f;
+  EXPECT_THROW(b.renderRight(f), std::logic_error);
+  b.renderLeft(f);
+  EXPECT_THROW(b.renderLeft(f), std::logic_error);
+  b.renderRight(f);
+  EXPECT_EQ(b.framesRendered(), 3u);
 }
 
 TEST(OffscreenRenderer, RendersTheSameFromAnotherThread) {

@@ -69,9 +69,10 @@ class Simulator {
   /// Renders both cameras, depth and labels for the current posture: renderLeft() then renderRight().
   void render(StereoFrame& frame);
   /// The first half of render(): the left camera with its depth and labels (what the learners read), so that it
-  /// can be handed on before the right camera is drawn. Call renderRight() on the same frame before the next one.
+  /// can be handed on before the right camera is drawn. renderRight() must follow, on the same frame, with no
+  /// other call between. @throws std::logic_error when the last renderLeft() is still waiting for it.
   void renderLeft(StereoFrame& frame);
-  /// The second half: the right camera; counts the frame.
+  /// The second half: the right camera; counts the frame. @throws std::logic_error without a renderLeft() before.
   void renderRight(StereoFrame& frame);
 
   const JointVector& q() const { return q_; }
@@ -99,6 +100,7 @@ class Simulator {
   std::vector<int> obstacle_textures_;
   RenderTarget backdrop_left_, backdrop_right_;  // the table alone, rendered once per camera
   std::uint64_t frames_rendered_ = 0;
+  bool right_pending_ = false;  // renderLeft() done, renderRight() not yet
 };
 
 }  // namespace sim
