@@ -49,13 +49,7 @@ DecodedImage decodeCompressedImage(const std::string& format, const std::vector<
   }
   DecodedImage out;
   const int channels = decoded.channels();
-  if (original == "mono8" || channels == 1) {  // a one-channel stream stays grey, whatever it was called
-    out.encoding = "mono8";
-    if (channels == 1) out.image = decoded;
-    else cv::cvtColor(decoded, out.image, channels == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
-    return out;
-  }
-  if (channels != 3 && channels != 4) {
+  if (channels != 1 && channels != 3 && channels != 4) {
     throw std::invalid_argument("a decoded image of " + std::to_string(channels) + " channels");
   }
   // The bytes' channel order is what the format says was compressed ("... compressed rgb8" or "bgr8");
@@ -63,6 +57,13 @@ DecodedImage decodeCompressedImage(const std::string& format, const std::vector<
   const std::string compressed_as =
       f.find("compressed") == std::string::npos ? "" : trimmed(f.substr(f.find("compressed") + 10));
   const bool data_rgb = compressed_as.rfind("rgb", 0) == 0;
+  if (original == "mono8" || channels == 1) {  // a one-channel stream stays grey, whatever it was called
+    out.encoding = "mono8";
+    if (channels == 1) out.image = decoded;
+    else if (channels == 4) cv::cvtColor(decoded, out.image, data_rgb ? cv::COLOR_RGBA2GRAY : cv::COLOR_BGRA2GRAY);
+    else cv::cvtColor(decoded, out.image, data_rgb ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
+    return out;
+  }
   // The camera's own order back: rgb8 (and rgba8) cameras get rgb8, everything else bgr8.
   const bool rgb = original == "rgb8" || original == "rgba8";
   out.encoding = rgb ? "rgb8" : "bgr8";
