@@ -2,7 +2,9 @@
 
 #include <atomic>
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <stdexcept>
 #include <opencv2/core/hal/hal.hpp>
 
 #include "visual_collision_learning/collision/config_error.h"
@@ -170,6 +172,14 @@ void CollisionFeatureMemory::save(const std::string& path) const {
     out += "]}\n";
   }
   appendChecksumLine(out);
+  // As the other learners' model files: a results folder not made yet (the phases that would have made it were
+  // skipped with models_dir) is made, rather than the memory lost.
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  try {
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+  } catch (const std::filesystem::filesystem_error& e) {
+    throw std::runtime_error("cannot write '" + path + "': cannot make its folder: " + e.what());
+  }
   writeFileAtomically(path, out);
 }
 

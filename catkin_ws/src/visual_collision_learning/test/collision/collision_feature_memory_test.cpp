@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <string>
 
@@ -201,6 +202,14 @@ TEST(CollisionMemoryConfig, ValidationNamesTheField) {
   EXPECT_THROW(collision::CollisionFeatureMemory(config(100.0, 3.0, 0)), collision::ConfigError);
 }
 
+TEST_F(CollisionMemoryFile, SavingIntoAFolderNotMadeYetMakesIt) {
+  // A run that skipped the phases whose learners make results_dir/models (models_dir:=) lost its memory here.
+  const std::string nested = (dir_ / "results" / "models" / collision::kCollisionFeatureFileName).string();
+  const collision::CollisionFeatureMemory memory = awkwardMemory();
+  memory.save(nested);
+  EXPECT_EQ(collision::CollisionFeatureMemory::load(nested, config(0.0, 0.0, 100)).size(), memory.size());
+}
+
 TEST_F(CollisionMemoryFile, RoundTripsBitExactly) {
   const collision::CollisionFeatureMemory memory = awkwardMemory();
   memory.save(path_);
@@ -265,8 +274,9 @@ TEST_F(CollisionMemoryFile, WritesTheDocumentedLayoutAndNoTemporaryFile) {
   EXPECT_EQ(files, 1);
 }
 
-TEST_F(CollisionMemoryFile, SavingIntoAMissingDirectoryThrowsNamingThePath) {
-  const std::string bad = (dir_ / "no_such_dir" / "features.yml").string();
+TEST_F(CollisionMemoryFile, SavingWhereNoFolderCanBeMadeThrowsNamingThePath) {
+  std::ofstream(dir_ / "a_file") << "x";  // a file where the folder would have to be
+  const std::string bad = (dir_ / "a_file" / "models" / "features.yml").string();
   try {
     awkwardMemory().save(bad);
     ADD_FAILURE() << "no error";

@@ -107,8 +107,8 @@ class CollisionFeatureMemory {
   /// Removes every entry (the revision changes).
   void clear();
 
-  /// Writes the file (format above) atomically (writeFileAtomically: a temporary renamed over path).
-  /// @throws std::runtime_error naming path when it cannot be written.
+  /// Writes the file (format above) atomically (writeFileAtomically: a temporary renamed over path), making its
+  /// folder first when it is missing. @throws std::runtime_error naming path when it cannot be written.
   void save(const std::string& path) const;
 
   /// Reads a file written by save(), entries verbatim (no de-duplication). Opens it read-only, never writes it.
