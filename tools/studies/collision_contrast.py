@@ -13,52 +13,26 @@ closer than tau_m and closer than r times their nearest free keypoint. Prints TP
     python3 tools/studies/collision_contrast.py RUN/experiment.bag [cache.pkl]   # in a sourced workspace
 """
 import os
-import pickle
 import sys
 
 import cv2
 import numpy as np
-import rosbag
 
-
-def extract(bag_path):
-    bag = rosbag.Bag(bag_path)
-    imgs, steps, truth, cs, status = {}, {}, {}, {}, {}
-    for topic, m, t in bag.read_messages(topics=['stereo/left/image_raw', 'arm/step', 'ground_truth/state', 'collision_state', 'collision_learner/learning']):
-        if topic == 'stereo/left/image_raw':
-            a = np.frombuffer(m.data, np.uint8).reshape(m.height, m.width, -1)
-            imgs[m.header.stamp.to_nsec()] = cv2.cvtColor(a, cv2.COLOR_RGB2GRAY)
-        elif topic == 'arm/step': steps[m.id] = (m.header.stamp.to_nsec(), list(m.q_before), list(m.q_after), list(m.dq_commanded), m.accepted)
-        elif topic == 'ground_truth/state': truth[m.id] = (min(m.obstacle_distances) if m.obstacle_distances else np.nan, m.blocked, tuple(m.obstacle_names))
-        elif topic == 'collision_state': cs[m.id] = dict(blocked=m.blocked, assessed=m.assessed, body=(m.body_position.x, m.body_position.y),
-                                                        obs=tuple(m.observed_motion_px), pred=tuple(m.predicted_motion_px), coll=m.collision)
-        else: status[m.after_id] = m.learning
-    sift = cv2.SIFT_create(0, 3, 0.04, 10.0, 1.6)
-    rec = {}
-    for i in sorted(steps):
-        st = steps[i][0]
-        if st not in imgs: continue
-        kp, de = sift.detectAndCompute(imgs[st], None)
-        rec[i] = dict(stamp=st, step=steps[i], truth=truth.get(i), cs=cs.get(i), switches=status,
-                      xy=np.array([k.pt for k in kp], np.float32), size=np.array([k.size for k in kp], np.float32), de=de)
-        if len(rec) % 100 == 0: print(len(rec), file=sys.stderr)
-    return rec
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import study_bag  # noqa: E402
 
 
 bag_path = sys.argv[1]
 cache = sys.argv[2] if len(sys.argv) > 2 else None
-if cache and os.path.exists(cache):
-    rec = pickle.load(open(cache, 'rb'))
-else:
-    rec = extract(bag_path)
-    if cache:
-        pickle.dump(rec, open(cache, 'wb'))
+rec = study_bag.load(bag_path, cache)
 ids = sorted(rec)
 sw = rec[ids[0]]['switches']
 if not any(sw.values()) or all(sw.values()):
     sys.exit('the bag holds no learning switch on and off (collision_learner/learning): not a collision_learning run')
 on = min(k for k, v in sw.items() if v)  # the first learning period (the phase has one)
-off = min(k for k, v in sw.items() if not v and k > on)
+off = min((k for k, v in sw.items() if not v and k > on), default=None)
+if off is None:
+    sys.exit('learning was switched on and never off again: an interrupted collision_learning run')
 def sets():
     L, A, B = [], [], []
     for i in ids:
@@ -70,6 +44,12 @@ def sets():
     return L, A, B
 L, A, B = sets()
 print('learning', len(L), 'A', len(A), 'B', len(B), 'collisions A', sum(rec[i]['truth'][0] <= 0.01 for i in A), 'B', sum(rec[i]['truth'][0] <= 0.01 for i in B))
+
+def is_push(i):
+    """A push towards the box (config/experiment.yaml collision_learning: push 2..4 deg in q2, q1 within 1 deg), not
+    the repositioning that starts the next approach (it backs off: dq2 < 0)."""
+    dq = rec[i]['step'][3]
+    return len(dq) == 2 and 0.0 < dq[1] <= 0.075 and abs(dq[0]) <= 0.02
 
 def near(r, c, rad):
     return np.where(np.linalg.norm(r['xy'] - np.array(c, np.float32), axis=1) <= rad)[0]
@@ -85,7 +65,7 @@ P, N = [], []
 for a, b in zip(L, L[1:]):
     c = rec[b]['cs']
     # b must be the push right after posture a (not a repositioning, nor a step lost from the bag).
-    if b != a + 1 or not c or not c['assessed'] or not rec[a]['cs']: continue
+    if b != a + 1 or not is_push(b) or not c or not c['assessed'] or not rec[a]['cs']: continue
     (P if c['blocked'] else N).append(a)
 def near_de(i):
     r = rec[i]

@@ -13,8 +13,9 @@ float64[2] predicted_motion_px  # J(q) dq
 float64[2] observed_motion_px   # x(t + dt) - x(t)
 bool joints_moved             # beside it, for checking: the joint readings moved as commanded
 geometry_msgs/Point body_position  # x(t + dt) [px], as the learner tracks it
-bool emerged_counted          # the frames were compared (emerged_every_step, or a step that memorises); when
-                              # false, emerged and noise_filtered are 0 without meaning
+bool emerged_counted          # the frames were compared: a step that memorises, one whose frames were matched anyway
+                              # (body from the matches), or emerged_every_step; when false, emerged and
+                              # noise_filtered are 0 without meaning
 uint32 emerged                # keypoints of the after-frame that matched nothing before
 uint32 noise_filtered         # of those, dropped as noise (noise-feature store) or by the spatial gate
 uint32 memorised              # of those, added to the memory (learning on, static model responsible)

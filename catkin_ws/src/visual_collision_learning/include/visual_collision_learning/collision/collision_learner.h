@@ -144,7 +144,9 @@ struct StepReport {
   /// After-keypoints unmatched in this step's before frame; with emerged_since_last_move, in the before frame of
   /// the last step in which the body moved when it did not move in this one.
   std::vector<int> emerged;
-  bool emerged_counted = false;  ///< the frames were compared: emerged is meaningful (emerged_every_step, or learned)
+  /// The frames were compared, so emerged is meaningful: a memorising step, one whose frames were matched anyway,
+  /// or emerged_every_step.
+  bool emerged_counted = false;
   bool emerged_since_earlier_frame = false;  ///< emerged was taken against an earlier frame than this step's before
   EmergedFilterResult filtered;  ///< emerged split into kept / dropped (only computed on a learning step)
   std::vector<int> memorised;    ///< kept features actually added (not duplicates)
