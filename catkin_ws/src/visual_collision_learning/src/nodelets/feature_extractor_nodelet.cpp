@@ -1,7 +1,7 @@
 // SIFT exactly once per frame: every later consumer (body detector, collision learner) reads `features`.
 // Several frames are SIFTed at once on a pool of workers; their features are published in the order the frames came.
-#include "camera_subscription.h"
 #include "feature_conversions.h"
+#include "image_transport_check.h"
 #include "input_checks.h"
 #include "latest_message.h"
 #include "param_reader.h"

@@ -3,7 +3,7 @@
 // arm/step once the joint states show the motion ended, together with one camera image on stereo/left/image_raw
 // stamped as its StepResult (arm_interface::StepExecutor). The camera may stream at any rate and transport.
 #include "arm_interface_conversions.h"
-#include "camera_subscription.h"
+#include "image_transport_check.h"
 #include "param_reader.h"
 
 #include "visual_collision_learning/arm_interface/step_executor.h"

@@ -37,6 +37,21 @@ geometry_msgs::TransformStamped toTransform(const Eigen::Isometry3d& pose, const
   return t;
 }
 
+std::vector<geometry_msgs::TransformStamped> armTransforms(const sim::ArmPoses& poses, const std::string& world_frame,
+                                                           const ros::Time& stamp) {
+  return {toTransform(poses.link1, world_frame, "link1", stamp),
+          toTransform(poses.link1.inverse() * poses.link2, "link1", "link2", stamp),
+          toTransform(poses.link2.inverse() * poses.tool, "link2", "tool", stamp)};
+}
+
+sensor_msgs::JointStatePtr toJointState(const sim::JointVector& q, const ros::Time& stamp) {
+  sensor_msgs::JointStatePtr joints = boost::make_shared<sensor_msgs::JointState>();
+  joints->header.stamp = stamp;
+  joints->name = {"joint1", "joint2"};
+  joints->position = {q[0], q[1]};
+  return joints;
+}
+
 sensor_msgs::CameraInfoPtr toCameraInfo(const sim::StereoRig& rig, const std_msgs::Header& header, bool right) {
   const sim::PinholeCamera& c = rig.left;
   sensor_msgs::CameraInfoPtr info = boost::make_shared<sensor_msgs::CameraInfo>();

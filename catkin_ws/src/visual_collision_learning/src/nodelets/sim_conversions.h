@@ -11,11 +11,13 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
+#include <sensor_msgs/JointState.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <opencv2/core.hpp>
 
 #include <string>
+#include <vector>
 
 namespace visual_collision_learning {
 
@@ -27,6 +29,11 @@ cv::Mat wrapImage(sensor_msgs::Image& image, int type);
 
 geometry_msgs::TransformStamped toTransform(const Eigen::Isometry3d& pose, const std::string& parent,
                                             const std::string& child, const ros::Time& stamp);
+/// The arm's tf tree at `poses`: world -> link1 -> link2 -> tool (REP 105 names below the world frame).
+std::vector<geometry_msgs::TransformStamped> armTransforms(const sim::ArmPoses& poses, const std::string& world_frame,
+                                                           const ros::Time& stamp);
+/// The joint readings as a driver publishes them: joint1, joint2 [rad].
+sensor_msgs::JointStatePtr toJointState(const sim::JointVector& q, const ros::Time& stamp);
 
 /// The left or right camera's info: plumb_bob without distortion; the right P carries Tx = -fx * baseline,
 /// the ROS stereo convention (stereo_image_proc computes correct disparity from it).

@@ -117,29 +117,19 @@ void SimulatorNodelet::publishFrame(const ros::Time& stamp) {
   header.stamp = stamp;
   header.frame_id = left_frame_;
   RenderedFrame f = frameMessages(*sim_, header);
-  sensor_msgs::ImagePtr left = f.left, right = f.right, depth = f.depth, labels = f.labels;
+  const sensor_msgs::ImagePtr left = f.left, depth = f.depth;
   // The left camera first: SIFT starts on it while the right one is drawn (the closed loop waits for SIFT).
   sim_->renderLeft(f.views);
   left_info_pub_.publish(sensor_msgs::CameraInfoConstPtr(toCameraInfo(sim_->rig(), header, false)));
   left_image_pub_.publish(sensor_msgs::ImageConstPtr(left));
   sim_->renderRight(f.views);
+  tf_->sendTransform(armTransforms(sim_->poses(), world_frame_, stamp));
 
-  const sim::JointVector& q = sim_->q();
-  sensor_msgs::JointStatePtr joints = boost::make_shared<sensor_msgs::JointState>();
-  joints->header.stamp = stamp;
-  joints->name = {"joint1", "joint2"};
-  joints->position = {q[0], q[1]};
-
-  const sim::ArmPoses poses = sim_->poses();
-  tf_->sendTransform({toTransform(poses.link1, world_frame_, "link1", stamp),
-                      toTransform(poses.link1.inverse() * poses.link2, "link1", "link2", stamp),
-                      toTransform(poses.link2.inverse() * poses.tool, "link2", "tool", stamp)});
-
-  right_image_pub_.publish(sensor_msgs::ImageConstPtr(right));
+  right_image_pub_.publish(sensor_msgs::ImageConstPtr(f.right));
   right_info_pub_.publish(sensor_msgs::CameraInfoConstPtr(toCameraInfo(sim_->rig(), header, true)));
   depth_pub_.publish(sensor_msgs::ImageConstPtr(depth));
-  if (publish_ground_truth_) labels_pub_.publish(sensor_msgs::ImageConstPtr(labels));
-  joint_state_pub_.publish(sensor_msgs::JointStateConstPtr(joints));
+  if (publish_ground_truth_) labels_pub_.publish(sensor_msgs::ImageConstPtr(f.labels));
+  joint_state_pub_.publish(sensor_msgs::JointStateConstPtr(toJointState(sim_->q(), stamp)));
   if (report_addresses_) {
     // Diagnostic for the zero-copy test: where the published images live in this process.
     std_msgs::UInt64MultiArrayPtr a = boost::make_shared<std_msgs::UInt64MultiArray>();

@@ -73,3 +73,32 @@ TEST(SimConversions, GroundTruthNamesEachObstacleWithItsDistanceToTheArm) {
   EXPECT_FALSE(gt->blocked);
   EXPECT_EQ(gt->id, 3u);
 }
+
+TEST(SimConversions, ArmTransformsChainFromTheWorldToTheToolAndJointStatesNameBothJoints) {
+  vcl::sim::Simulator simulator{vcl::sim::SceneConfig()};
+  const vcl::sim::ArmPoses poses = simulator.poses();
+  const ros::Time stamp(12, 5);
+  const auto t = vcl::armTransforms(poses, "world", stamp);
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_EQ(t[0].header.frame_id, "world");
+  EXPECT_EQ(t[0].child_frame_id, "link1");
+  EXPECT_EQ(t[1].header.frame_id, "link1");
+  EXPECT_EQ(t[1].child_frame_id, "link2");
+  EXPECT_EQ(t[2].header.frame_id, "link2");
+  EXPECT_EQ(t[2].child_frame_id, "tool");
+  // The chain's translations, each rotated by its parent's, add up to the tool's position.
+  const Eigen::Vector3d link2_in_world = poses.link1 * Eigen::Vector3d(t[1].transform.translation.x,
+                                                                        t[1].transform.translation.y,
+                                                                        t[1].transform.translation.z);
+  const Eigen::Vector3d tool_in_world = poses.link2 * Eigen::Vector3d(t[2].transform.translation.x,
+                                                                       t[2].transform.translation.y,
+                                                                       t[2].transform.translation.z);
+  EXPECT_LT((link2_in_world - poses.link2.translation()).norm(), 1e-9);
+  EXPECT_LT((tool_in_world - poses.tool.translation()).norm(), 1e-9);
+  for (const auto& x : t) EXPECT_EQ(x.header.stamp, stamp);
+
+  const sensor_msgs::JointStatePtr joints = vcl::toJointState(vcl::sim::JointVector(0.25, 1.5), stamp);
+  EXPECT_EQ(joints->name, (std::vector<std::string>{"joint1", "joint2"}));
+  EXPECT_EQ(joints->position, (std::vector<double>{0.25, 1.5}));
+  EXPECT_EQ(joints->header.stamp, stamp);
+}
