@@ -81,11 +81,20 @@ void CollisionLearnerConfig::validate() const {
   memory.validate();
   paper.validate();
   consistent.validate();
+  geometric_learning.validate();
+  geometric.validate();
+  if (geometric.min_inliers > geometric_learning.min_features) {
+    throw ConfigError("collision.geometric.min_inliers",
+                      mustBe("<= collision.geometric.min_features (" + std::to_string(geometric_learning.min_features) +
+                                 "): an obstacle of fewer features could never be posed",
+                             geometric.min_inliers));
+  }
   scene_memory.validate();
   const std::vector<std::string> known = recognizerNames();
   for (std::size_t i = 0; i < recognizers.size(); ++i) {
     if (std::find(known.begin(), known.end(), recognizers[i]) == known.end()) {
-      throw ConfigError("collision.recognizers", "must be one of paper, consistent, got '" + recognizers[i] + "'");
+      throw ConfigError("collision.recognizers",
+                        "must be one of paper, consistent, geometric, got '" + recognizers[i] + "'");
     }
     if (std::find(recognizers.begin(), recognizers.begin() + static_cast<std::ptrdiff_t>(i), recognizers[i]) !=
         recognizers.begin() + static_cast<std::ptrdiff_t>(i)) {
@@ -117,6 +126,8 @@ std::string toString(ObservationSource source) {
 
 namespace {
 
+RecognizerConfigs recognizerConfigs(const CollisionLearnerConfig& c) { return {c.paper, c.consistent, c.geometric}; }
+
 vision::NoiseStoreLimits bodyFeatureLimits() {
   vision::NoiseStoreLimits limits;
   limits.dedup_px = 2.0;
@@ -134,12 +145,14 @@ CollisionLearner::CollisionLearner(const CollisionLearnerConfig& config,
       grid_(nonNull(std::move(grid), "Jacobian grid")),
       noise_(nonNull(std::move(noise), "noise feature store")),
       memory_(std::make_shared<CollisionFeatureMemory>(config_.memory)),
+      geometry_(std::make_shared<ContactGeometry>()),
+      contact_learner_(config_.geometric_learning),
       matcher_(config_.matching),
       switcher_(jacobianOnly(grid_), &makeStaticModel, config_.switcher),
       body_features_(bodyFeatureLimits()),
       scene_(config_.scene_memory) {
   for (const std::string& name : config_.recognizers) {
-    recognizers_.push_back(makeCollisionRecognizer(name, memory_, config_.paper, config_.consistent));
+    recognizers_.push_back(makeCollisionRecognizer(name, memory_, geometry_, recognizerConfigs(config_)));
   }
 }
 
@@ -147,14 +160,27 @@ void CollisionLearner::setLiveConfig(const CollisionLearnerConfig& config) {
   config.validate();
   std::vector<std::unique_ptr<CollisionRecognizer>> recognizers;
   for (const std::string& name : config_.recognizers) {  // the same recognisers, on the same memory
-    recognizers.push_back(makeCollisionRecognizer(name, memory_, config.paper, config.consistent));
+    recognizers.push_back(makeCollisionRecognizer(name, memory_, geometry_, recognizerConfigs(config)));
   }
   switcher_.setConfig(config.switcher);  // the last that can throw
   recognizers_ = std::move(recognizers);
   config_.switcher = config.switcher;
   config_.paper = config.paper;
   config_.consistent = config.consistent;
+  config_.geometric = config.geometric;
 }
+
+std::string CollisionLearner::setLearning(bool enabled) {
+  config_.learning = enabled;
+  if (enabled || !contact_learner_.started()) return "";
+  std::string why;
+  std::optional<ContactGeometry> learnt = contact_learner_.finish(&why);
+  if (!learnt) return "contact geometry not learnt (the one before is kept): " + why;
+  *geometry_ = std::move(*learnt);
+  return "contact geometry learnt: " + why;
+}
+
+void CollisionLearner::loadGeometry(const std::string& path) { *geometry_ = ContactGeometry::load(path); }
 
 void CollisionLearner::setJacobianGrid(std::shared_ptr<const jacobian::JacobianGrid> grid) {
   grid_ = nonNull(std::move(grid), "Jacobian grid");
@@ -304,12 +330,20 @@ StepReport CollisionLearner::step(const StepInput& input) {
     tracked_ = BodyEstimate();
   }
   report.body_tracked = tracked_;
+  // The geometric learner: every frame of the session (what stays still), the blocked postures (the locus).
+  if (config_.learning && input.after_depth) {
+    report.geometry_note = contact_learner_.addFrame(input.after, *input.after_depth);
+    if (report.learned && report.geometry_note.empty()) {
+      report.geometry_note = contact_learner_.addContact(report.body_before.position_px, *input.after_depth);
+    }
+  }
   report.model_names = switcher_.modelNames();
   report.memory_size = memory_->size();
 
   RecognitionContext context;
   context.body_known = tracked_.known;
   context.body_px = tracked_.position_px;
+  context.depth = input.after_depth;
   for (const auto& recognizer : recognizers_)
     report.recognitions.push_back(recognizer->recognize(input.after, context));
 

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
+#include <tuple>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -396,6 +398,19 @@ TEST(CollisionLearner, WithoutJacobianOrBodyNothingIsEvaluated) {
   EXPECT_TRUE(learner.step(step).evaluated);  // now x(t) is the tracked one
 }
 
+TEST(CollisionLearnerConfig, AGeometricPoseNeedingMoreFeaturesThanAnObstacleHasIsRefused) {
+  collision::CollisionLearnerConfig c;
+  c.geometric.min_inliers = 6;
+  c.geometric_learning.min_features = 5;
+  try {
+    c.validate();
+    ADD_FAILURE();
+  } catch (const collision::ConfigError& e) {
+    EXPECT_EQ(e.parameter(), "collision.geometric.min_inliers");
+    EXPECT_NE(std::string(e.what()).find("min_features (5)"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CollisionLearnerConfig, ValidationNamesTheField) {
   auto field = [](const collision::CollisionLearnerConfig& c) {
     return visual_collision_learning::testing::rejectedField(c);
@@ -476,4 +491,91 @@ TEST(CollisionLearner, LiveParametersChangeTheSwitcherAndRecognisersOnly) {
   EXPECT_THROW(learner.setLiveConfig(bad), collision::ConfigError);
   EXPECT_DOUBLE_EQ(learner.config().consistent.ratio, collision::CollisionLearnerConfig().consistent.ratio);
   EXPECT_DOUBLE_EQ(learner.switcher().config().sigma_px, 4.0);
+}
+
+namespace {
+
+/// Depth for the frames above: a table 1 m away seen by f = 400 px, (cx, cy) = (320, 240), with the given pixels
+/// raised to z (a (2r+1)^2 patch each).
+std::shared_ptr<const collision::DepthImage> depthWith(const std::vector<std::tuple<double, double, int, double>>& raised) {
+  auto d = std::make_shared<collision::DepthImage>();
+  d->width = 640;
+  d->height = 480;
+  d->depth_m.assign(640 * 480, 1.0f);
+  d->fx = d->fy = 400.0;
+  d->cx = 320.0;
+  d->cy = 240.0;
+  for (const auto& [x, y, r, z] : raised) {
+    for (int v = static_cast<int>(std::lround(y)) - r; v <= static_cast<int>(std::lround(y)) + r; ++v) {
+      for (int u = static_cast<int>(std::lround(x)) - r; u <= static_cast<int>(std::lround(x)) + r; ++u) {
+        d->depth_m[static_cast<std::size_t>(v * 640 + u)] = static_cast<float>(z);
+      }
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST(CollisionLearner, TheGeometricRecogniserLearnsTheContactFromDepthAndFindsItAgain) {
+  collision::CollisionLearnerConfig config;
+  config.recognizers = {"geometric"};
+  config.geometric_learning.min_frames = 3;
+  collision::CollisionLearner learner(config, uniformGrid(), noiseStore());
+  // A box right of the arm's contact posture (110, 100), 10 cm tall; the arm 3 cm.
+  const std::vector<P> box{{124, 100, 30}, {128, 94, 31}, {128, 106, 32}, {134, 100, 33}, {131, 97, 34}};
+  const auto depthOf = [&](double arm_x, double arm_y) {
+    std::vector<std::tuple<double, double, int, double>> raised{{arm_x, arm_y, 6, 0.97}};
+    for (const P& p : box) raised.emplace_back(p.x, p.y, 1, 0.9);
+    return depthWith(raised);
+  };
+  const std::vector<P> at_box = kBackground + shifted(kArm, 10, 0) + box;
+  // Free into contact, blocked twice (the first blocked frame is the reference), then away twice.
+  collision::StepInput in = input(kBackground + kArm + box, at_box, {0.1, 0.0});
+  in.body_before = at(100, 100);
+  in.body_after = at(110, 100);
+  in.after_depth = depthOf(110, 100);
+  EXPECT_EQ(learner.step(in).geometry_note, "");
+  for (int k = 0; k < 2; ++k) {
+    collision::StepInput push = input(at_box, at_box, {0.1, 0.0});
+    push.after_depth = depthOf(110, 100);
+    const collision::StepReport r = learner.step(push);
+    EXPECT_TRUE(r.learned);
+    EXPECT_EQ(r.geometry_note, "");
+  }
+  std::vector<P> last = at_box;
+  for (int k = 1; k <= 2; ++k) {
+    const std::vector<P> away = kBackground + shifted(kArm, 10, -20.0 * k) + box;
+    collision::StepInput back = input(last, away, {0.0, -0.2});
+    back.body_after = at(110, 100 - 20.0 * k);
+    back.after_depth = depthOf(110, 100 - 20.0 * k);
+    EXPECT_FALSE(learner.step(back).learned);
+    last = away;
+  }
+  EXPECT_TRUE(learner.geometry().empty());  // learnt when learning ends
+  const std::string said = learner.setLearning(false);
+  EXPECT_NE(said.find("contact geometry learnt: 5 obstacle feature(s)"), std::string::npos) << said;
+  ASSERT_EQ(learner.geometry().obstacle.size(), 5u);  // the box: the arm moved, the background is on the table
+  EXPECT_EQ(learner.geometry().locus.size(), 1u);  // the same posture pushed twice: one point
+
+  // Back at the box: a collision; 20 px (5 cm) off it: none; no depth: nothing to say.
+  collision::StepInput again = input(last, at_box, {0.0, 0.4});
+  again.body_after = at(110, 100);
+  again.after_depth = depthOf(110, 100);
+  const collision::StepReport hit = learner.step(again);
+  EXPECT_TRUE(recognition(hit, "geometric").collision) << recognition(hit, "geometric").reason;
+  EXPECT_EQ(recognition(hit, "geometric").feature_indices.size(), 5u);
+  collision::StepInput off = input(at_box, kBackground + shifted(kArm, 10, -20) + box, {0.0, -0.2});
+  off.body_after = at(110, 80);
+  off.after_depth = depthOf(110, 80);
+  EXPECT_FALSE(recognition(learner.step(off), "geometric").collision);
+  collision::StepInput blind = input(at_box, at_box, {0.0, 0.0});
+  const collision::Recognition none = recognition(learner.step(blind), "geometric");
+  EXPECT_FALSE(none.collision);
+  EXPECT_NE(none.reason.find("no depth image"), std::string::npos) << none.reason;
+  // Ending a session that saw no contact keeps the geometry learnt.
+  learner.setLearning(true);
+  learner.step(off);
+  EXPECT_NE(learner.setLearning(false).find("the one before is kept"), std::string::npos);
+  EXPECT_EQ(learner.geometry().obstacle.size(), 5u);
 }

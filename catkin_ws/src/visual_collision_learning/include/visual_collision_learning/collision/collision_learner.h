@@ -11,11 +11,13 @@
 #include "visual_collision_learning/collision/collision_recognizer.h"
 #include "visual_collision_learning/collision/config_error.h"
 #include "visual_collision_learning/collision/consistent_recognizer.h"
+#include "visual_collision_learning/collision/contact_geometry.h"
 #include "visual_collision_learning/collision/emerged_features.h"
 #include "visual_collision_learning/collision/scene_memory.h"
 #include "visual_collision_learning/collision/model_switcher.h"
 #include "visual_collision_learning/collision/observed_body_motion.h"
 #include "visual_collision_learning/collision/paper_recognizer.h"
+#include "visual_collision_learning/collision/recognizer_factory.h"
 #include "visual_collision_learning/jacobian/jacobian_grid.h"
 #include "visual_collision_learning/vision/feature_matcher.h"
 #include "visual_collision_learning/vision/feature_set.h"
@@ -51,6 +53,10 @@ struct CollisionLearnerConfig {
   CollisionMemoryConfig memory;
   PaperRecognizerConfig paper;
   ConsistentRecognizerConfig consistent;
+  /// The geometric recogniser's: what it learns over a learning session, and how it recognises (both read from
+  /// collision.geometric.*).
+  ContactLearningConfig geometric_learning;
+  GeometricRecognizerConfig geometric;
   /// The recognisers run on every after frame, in this order (names of makeCollisionRecognizer), at most one of
   /// each; may be empty.
   std::vector<std::string> recognizers{"paper", "consistent"};
@@ -99,6 +105,8 @@ struct StepInput {
   Eigen::Vector2d q_before = Eigen::Vector2d::Zero();      ///< joint reading before the command [rad]
   Eigen::Vector2d q_after = Eigen::Vector2d::Zero();       ///< joint reading after it [rad] (a check only)
   Eigen::Vector2d dq_commanded = Eigen::Vector2d::Zero();  ///< the command Delta q [rad]
+  /// The after frame's depth with the left camera's intrinsics (the geometric recogniser's); null when none came.
+  std::shared_ptr<const DepthImage> after_depth;
 };
 
 /// Where StepReport::observed_px came from.
@@ -151,6 +159,8 @@ struct StepReport {
   EmergedFilterResult filtered;  ///< emerged split into kept / dropped (only computed on a learning step)
   std::vector<int> memorised;    ///< kept features actually added (not duplicates)
   bool learned = false;          ///< this step memorised (blocked, static model responsible, learning on)
+  /// Why the geometric learner did not take this step's frame or contact ("" when it did, or was not asked).
+  std::string geometry_note;
   std::size_t memory_size = 0;   ///< after this step
 
   /// The after frame as seen by every configured recogniser, in config order (body: body_tracked).
@@ -175,7 +185,10 @@ struct StepReport {
 ///    (noise store, spatial gate, size), are memorised with q, dq and x(t);
 /// 6. x is tracked: a blocked step keeps x(t); else x(t + dt) as observed in 2; else the found body's position
 ///    (when x(t) was unknown); else it becomes unknown;
-/// 7. every configured recogniser looks at the after frame with the tracked x as body position.
+/// 7. while learning, the after frame with its depth goes to the ContactGeometryLearner, and a step that learns
+///    (blocked, a model other than 0 responsible: as 5, whether or not a feature was memorised) adds x(t) to the
+///    contact locus; the geometry is learnt when learning is switched off (setLearning(false));
+/// 8. every configured recogniser looks at the after frame with the tracked x as body position (and its depth).
 class CollisionLearner {
  public:
   /// @param grid the Jacobian grid (§3.2); may have no valid cell yet (steps are then not evaluated)
@@ -216,8 +229,17 @@ class CollisionLearner {
   /// models, the memory and everything else kept. @throws ConfigError naming a bad value (nothing changes then).
   void setLiveConfig(const CollisionLearnerConfig& config);
 
-  /// Learning on (memorise on blocked steps) or off (recognition only: the memory is never changed).
-  void setLearning(bool enabled) { config_.learning = enabled; }
+  /// Learning on (memorise on blocked steps) or off (recognition only: the memory is never changed). Switching it
+  /// off ends the geometric learner's session: a session with enough frames and a contact replaces the contact
+  /// geometry. Returns what the session gave ("" when none was running), e.g. for the console.
+  std::string setLearning(bool enabled);
+
+  /// The contact geometry the geometric recogniser reads (empty until a session ended or loadGeometry()).
+  const ContactGeometry& geometry() const { return *geometry_; }
+  /// Replaces it by the file's. @throws ContactGeometryFileError (the geometry is unchanged then).
+  void loadGeometry(const std::string& path);
+  /// @throws std::runtime_error as ContactGeometry::save().
+  void saveGeometry(const std::string& path) const { geometry_->save(path); }
 
   /// The tracked body position x.
   const BodyEstimate& bodyPosition() const { return tracked_; }
@@ -236,6 +258,8 @@ class CollisionLearner {
   std::shared_ptr<const jacobian::JacobianGrid> grid_;
   std::shared_ptr<const vision::NoiseFeatureStore> noise_;
   std::shared_ptr<CollisionFeatureMemory> memory_;
+  std::shared_ptr<ContactGeometry> geometry_;  ///< shared with the geometric recogniser
+  ContactGeometryLearner contact_learner_;
   vision::FeatureMatcher matcher_;
   ModelSwitcher switcher_;
   std::vector<std::unique_ptr<CollisionRecognizer>> recognizers_;
