@@ -137,7 +137,7 @@ collision_learner:            # paper Sec. 3.3: switched state-transition models
   learning: false             # the driver switches it on for learning and off for the test sets
   max_joint_step: 0.2         # larger commands reposition the arm: no transition is assessed [rad]
   stamp_tolerance: 0.0        # [s] between a step and its image (a camera's latency on a real arm)
-  recognizers: [consistent, paper]   # the first is the default; both run on every image
+  recognizers: [consistent, paper, geometric]   # the first is the default (the planner's); all run on every image
   emerged_since_last_move: false     # true: a push that cannot move is compared with the frame before the last move
   emerged_every_step: false   # true: every step's frames compared for emerged features (their count, the debug
                               # image); false: only where they are memorised, off the closed loop's path (~10 ms)
@@ -160,6 +160,24 @@ collision_learner:            # paper Sec. 3.3: switched state-transition models
     near_body_px: 80.0
     min_size_px: 0.0
     body_distance: 150.0      # and dropped when this close to a feature seen on the freely moving body (ours)
+  geometric:                  # ours: where the body is relative to the obstacle, from depth (see the README)
+    table_stride_px: 8        # learning: the table plane from every 8th pixel's depth,
+    table_tolerance_m: 0.01   # its inliers within 1 cm
+    min_height_m: 0.01        # an obstacle feature stands this far above the table [m]
+    static_px: 1.5            # and stays at its pixel (within 1.5 px, descriptor within static_distance)
+    static_distance: 200.0
+    static_fraction: 0.8      # in 80 % of a learning session's frames from its first contact on
+    cluster_link_m: 0.03      # the obstacle: the connected group of those features nearest the contact locus,
+    min_features: 4           # of 4 or more
+    min_frames: 10            # a shorter learning session keeps the geometry learnt before
+    body_depth_radius_px: 2   # the body point's depth: the median within 2 px
+    match_distance: 300.0     # recognition: the obstacle's features matched above the table (Lowe ratio)
+    ratio: 0.8
+    ransac_iterations: 300    # its pose by RANSAC: inliers within 5 mm, at least 4, upright within 15 deg
+    inlier_m: 0.005
+    min_inliers: 4
+    max_tilt_deg: 15.0
+    contact_distance_m: 0.012 # a collision when the body is within 12 mm of where pushes were blocked
   scene_memory:               # ours: drop emerged features already seen at their place in a frame the arm left freely
     enabled: false            # (measured with emerged_since_last_move: see the README)
     seen_px: 3.0

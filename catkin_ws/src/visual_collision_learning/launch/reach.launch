@@ -38,6 +38,7 @@
         args="load visual_collision_learning/CollisionLearner $(arg manager) --no-bond" output="screen">
     <param name="noise_store_path" value="$(arg models_dir)/noise_features.yml"/>
     <param name="load_memory" value="$(arg models_dir)/collision_features.yml"/>
+    <param name="load_geometry" value="$(arg models_dir)/contact_geometry.yml"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="planner"
         args="load visual_collision_learning/GridPlanner $(arg manager) --no-bond" output="screen">

@@ -25,4 +25,8 @@ bool collision                # the default recogniser found collision-relevant 
 geometry_msgs/Point[] collision_features  # where [px], z = 0
 string[] recognizer_names     # every recogniser that ran, the default first
 bool[] recognizer_collision   # its verdict, same order
+float64[] recognizer_score    # its evidence, same order, larger is stronger: paper and consistent, the keypoints that
+                              # count; geometric, contact_distance_m less the body's distance to the contact locus [m]
+                              # (-inf when it could not tell: no geometry, body, depth or pose). A field added in this
+                              # version: older bags lack it
 float64 processing_ms

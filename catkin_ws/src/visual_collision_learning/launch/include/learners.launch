@@ -47,6 +47,8 @@
     <param name="noise_store_path" value="$(eval (models if models != '' else results_dir + '/models/') + 'noise_features.yml')"/>
     <param name="memory_path" value="$(arg results_dir)/models/collision_features.yml"/>
     <param if="$(eval models != '')" name="load_memory" value="$(arg models)collision_features.yml"/>
+    <param name="geometry_path" value="$(arg results_dir)/models/contact_geometry.yml"/>
+    <param if="$(eval models != '')" name="load_geometry" value="$(arg models)contact_geometry.yml"/>
     <param if="$(arg replay_learning_switches)" name="replay_learning_switches" value="true"/>
   </node>
   <!-- The manager's freed memory back to the system now and then, so that what glibc keeps of what the

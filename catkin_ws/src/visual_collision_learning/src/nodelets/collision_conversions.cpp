@@ -7,6 +7,9 @@
 #include <sensor_msgs/image_encodings.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
 
 namespace visual_collision_learning {
 
@@ -18,6 +21,20 @@ void ImageBuffer::put(const sensor_msgs::ImageConstPtr& image) {
 sensor_msgs::ImageConstPtr ImageBuffer::get(const ros::Time& stamp) const {
   auto it = images_.find(stamp);
   return it == images_.end() ? nullptr : it->second;
+}
+
+sensor_msgs::ImageConstPtr ImageBuffer::nearest(const ros::Time& stamp, const ros::Duration& tolerance) const {
+  sensor_msgs::ImageConstPtr best;
+  ros::Duration best_gap;
+  const auto from = images_.lower_bound(stamp - tolerance);
+  for (auto it = from; it != images_.end() && it->first <= stamp + tolerance; ++it) {
+    const ros::Duration gap = it->first > stamp ? it->first - stamp : stamp - it->first;
+    if (!best || gap < best_gap) {
+      best = it->second;
+      best_gap = gap;
+    }
+  }
+  return best;
 }
 
 sensor_msgs::ImagePtr collisionDebugImage(const sensor_msgs::ImageConstPtr& image, const std_msgs::Header& header,
@@ -76,6 +93,7 @@ CollisionStatePtr toCollisionState(const collision::StepReport& r, const std_msg
   for (const collision::Recognition& rec : r.recognitions) {
     m->recognizer_names.push_back(rec.recognizer);
     m->recognizer_collision.push_back(rec.collision);
+    m->recognizer_score.push_back(rec.score);
   }
   if (!r.recognitions.empty()) {
     const collision::Recognition& first = r.recognitions.front();
@@ -133,7 +151,66 @@ visualization_msgs::MarkerArrayPtr MemoryMarkers::message(const std_msgs::Header
   return array;
 }
 
-CollisionPictures::CollisionPictures(ros::NodeHandle& nh, ros::NodeHandle& private_nh) {
+collision::DepthImage toDepthImage(const sensor_msgs::Image& depth, const sensor_msgs::CameraInfo& info) {
+  collision::DepthImage d;
+  d.width = static_cast<int>(depth.width);
+  d.height = static_cast<int>(depth.height);
+  const std::size_t n = static_cast<std::size_t>(depth.width) * depth.height;
+  const bool metres = depth.encoding == sensor_msgs::image_encodings::TYPE_32FC1;
+  if (!metres && depth.encoding != sensor_msgs::image_encodings::TYPE_16UC1) {
+    throw std::invalid_argument("depth encoding '" + depth.encoding + "': expected 32FC1 [m] or 16UC1 [mm]");
+  }
+  const std::size_t bytes = metres ? 4 : 2;
+  if (depth.step < depth.width * bytes || depth.data.size() < static_cast<std::size_t>(depth.step) * depth.height) {
+    throw std::invalid_argument("depth image of " + std::to_string(depth.width) + " x " + std::to_string(depth.height) +
+                                " holds " + std::to_string(depth.data.size()) + " bytes (step " + std::to_string(depth.step) + ")");
+  }
+  if (depth.is_bigendian) throw std::invalid_argument("big-endian depth images are not supported");
+  if (info.width != depth.width || info.height != depth.height) {
+    throw std::invalid_argument("depth image " + std::to_string(depth.width) + " x " + std::to_string(depth.height) +
+                                " but camera_info " + std::to_string(info.width) + " x " + std::to_string(info.height));
+  }
+  d.depth_m.resize(n);
+  for (std::uint32_t v = 0; v < depth.height; ++v) {
+    const std::uint8_t* row = depth.data.data() + static_cast<std::size_t>(v) * depth.step;
+    for (std::uint32_t u = 0; u < depth.width; ++u) {
+      float z;
+      if (metres) {
+        std::memcpy(&z, row + 4 * u, 4);
+      } else {
+        std::uint16_t mm;
+        std::memcpy(&mm, row + 2 * u, 2);
+        z = mm == 0 ? std::numeric_limits<float>::quiet_NaN() : 0.001f * static_cast<float>(mm);
+      }
+      d.depth_m[static_cast<std::size_t>(v) * depth.width + u] = z;
+    }
+  }
+  d.fx = info.K[0];
+  d.fy = info.K[4];
+  d.cx = info.K[2];
+  d.cy = info.K[5];
+  const std::string bad = d.validationError();
+  if (!bad.empty()) throw std::invalid_argument(bad);
+  return d;
+}
+
+std::shared_ptr<const collision::DepthImage> CollisionPictures::depthAt(const ros::Time& stamp) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (converted_.second && converted_.first == stamp) return converted_.second;
+  const sensor_msgs::ImageConstPtr depth = depths_.nearest(stamp, depth_tolerance_);
+  if (!depth || !info_) return nullptr;
+  try {
+    converted_ = {stamp, std::make_shared<const collision::DepthImage>(toDepthImage(*depth, *info_))};
+  } catch (const std::invalid_argument& e) {
+    ROS_ERROR_THROTTLE(5.0, "collision learner: depth refused: %s", e.what());
+    return nullptr;
+  }
+  return converted_.second;
+}
+
+CollisionPictures::CollisionPictures(ros::NodeHandle& nh, ros::NodeHandle& private_nh,
+                                     const ros::Duration& depth_tolerance)
+    : depth_tolerance_(depth_tolerance) {
   debug_pub_ = private_nh.advertise<sensor_msgs::Image>("debug_image", 2);
   markers_pub_ = private_nh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   auto keep = [this](ImageBuffer& buffer) {
@@ -142,7 +219,7 @@ CollisionPictures::CollisionPictures(ros::NodeHandle& nh, ros::NodeHandle& priva
       buffer.put(m);
     };
   };
-  // The image only to draw the debug image, depth and intrinsics only to place the memory's markers.
+  // The image only to draw the debug image; depth and intrinsics for the geometric recogniser and the markers.
   image_sub_ = nh.subscribe<sensor_msgs::Image>("stereo/left/image_raw", 4, keep(images_));
   depth_sub_ = nh.subscribe<sensor_msgs::Image>("stereo/depth/image_raw", 4, keep(depths_));
   info_sub_ = nh.subscribe<sensor_msgs::CameraInfo>("stereo/left/camera_info", 1, [this](const sensor_msgs::CameraInfoConstPtr& m) {
@@ -154,7 +231,7 @@ CollisionPictures::CollisionPictures(ros::NodeHandle& nh, ros::NodeHandle& priva
 void CollisionPictures::show(const vision::FeatureSet& after, const collision::StepReport& report,
                              const std_msgs::Header& header) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const sensor_msgs::ImageConstPtr depth = depths_.get(header.stamp), image = images_.get(header.stamp);
+  const sensor_msgs::ImageConstPtr depth = depths_.nearest(header.stamp, depth_tolerance_), image = images_.get(header.stamp);
   if (!report.memorised.empty() && depth && info_) {
     markers_.add(after, report.memorised, *depth, *info_);
     markers_pub_.publish(visualization_msgs::MarkerArrayConstPtr(markers_.message(header)));

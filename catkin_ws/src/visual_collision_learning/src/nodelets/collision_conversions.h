@@ -26,6 +26,8 @@ class ImageBuffer {
   void put(const sensor_msgs::ImageConstPtr& image);
   /// nullptr when no image of that stamp is kept.
   sensor_msgs::ImageConstPtr get(const ros::Time& stamp) const;
+  /// The image kept nearest to stamp within tolerance (ties: the earlier); nullptr when none is.
+  sensor_msgs::ImageConstPtr nearest(const ros::Time& stamp, const ros::Duration& tolerance) const;
 
  private:
   std::size_t capacity_;
@@ -46,6 +48,11 @@ collision::StepInput toStepInput(const vision::FeatureSet& before, const vision:
 
 CollisionStatePtr toCollisionState(const collision::StepReport& report, const std_msgs::Header& header, std::uint32_t id);
 
+/// A depth image (32FC1 [m], or 16UC1 [mm] as RGB-D cameras publish it; 0 means no measurement) with the
+/// intrinsics of camera_info's K, for the geometric recogniser. @throws std::invalid_argument naming what is wrong
+/// (another encoding, a size that disagrees with its data or with camera_info, a K without focal lengths).
+collision::DepthImage toDepthImage(const sensor_msgs::Image& depth, const sensor_msgs::CameraInfo& info);
+
 /// The memorised features as 3-D points (stereo depth at the keypoint, left optical frame), for rviz.
 class MemoryMarkers {
  public:
@@ -63,17 +70,24 @@ class MemoryMarkers {
 
 /// The learner's pictures: collision_learner/debug_image (Figure 4, while someone looks) and the memory as 3-D
 /// markers (collision_learner/markers, latched). Keeps the last few left and depth images and the camera_info
-/// for that; it reads them on its own callbacks, hence its own lock.
+/// for that, and gives the depth to the geometric recogniser; it reads them on its own callbacks, hence its own lock.
 class CollisionPictures {
  public:
-  CollisionPictures(ros::NodeHandle& nh, ros::NodeHandle& private_nh);
+  /// depth_tolerance: a depth image stamped this far from its frame is still its (an RGB-D camera stamps the two
+  /// streams apart; the collision learner's stamp_tolerance).
+  CollisionPictures(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const ros::Duration& depth_tolerance);
   /// Draws one processed command: `after` is its frame, stamped as `header`.
   void show(const vision::FeatureSet& after, const collision::StepReport& report, const std_msgs::Header& header);
+  /// The depth image of that stamp (or the nearest within depth_tolerance) with the camera's intrinsics; null when
+  /// none is kept (or it cannot be read: then logged, throttled).
+  std::shared_ptr<const collision::DepthImage> depthAt(const ros::Time& stamp);
 
  private:
   std::mutex mutex_;
-  ImageBuffer images_{8}, depths_{8};
+  ImageBuffer images_{8}, depths_{16};  // a depth image waits for its frame's features, SIFT's latency
+  std::pair<ros::Time, std::shared_ptr<const collision::DepthImage>> converted_;  // the last depthAt()
   sensor_msgs::CameraInfoConstPtr info_;
+  ros::Duration depth_tolerance_;
   MemoryMarkers markers_;
   ros::Publisher debug_pub_, markers_pub_;
   ros::Subscriber image_sub_, depth_sub_, info_sub_;

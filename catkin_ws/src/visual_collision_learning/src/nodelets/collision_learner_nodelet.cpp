@@ -27,7 +27,12 @@
 namespace visual_collision_learning {
 class CollisionLearnerNodelet : public nodelet::Nodelet {
  public:
-  ~CollisionLearnerNodelet() override { std::lock_guard<std::mutex> lock(mutex_); saveMemory(); }
+  ~CollisionLearnerNodelet() override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!files_ || !learner_) return;
+    if (learner_->config().learning) learner_->setLearning(false);  // unloaded mid-session: its geometry too
+    files_->save(*learner_);
+  }
 
  private:
   struct Frame {  // a FeatureFrame with its core conversion, made once
@@ -38,7 +43,6 @@ class CollisionLearnerNodelet : public nodelet::Nodelet {
   void process();
   bool onSetLearning(std_srvs::SetBool::Request& request, std_srvs::SetBool::Response& response);
   std::string setLearning(bool on);
-  void saveMemory();
 
   // Subscriptions, service and publications
   ros::Subscriber features_sub_, body_sub_, cluster_sub_, grid_sub_;
@@ -50,10 +54,10 @@ class CollisionLearnerNodelet : public nodelet::Nodelet {
   std::unique_ptr<collision::CollisionLearner> learner_;
   std::unique_ptr<collision::StepAssembler<Frame>> assembler_;
   std::unique_ptr<StepFeed<collision::StepAssembler<Frame>>> steps_;
-  std::string noise_store_path_, memory_path_;
+  std::string noise_store_path_;
+  std::unique_ptr<CollisionLearnerFiles> files_;  // the memory and the contact geometry
   // A soak switches learning on hundreds of times; re-reading an unchanged 10 MB file each time only churned the heap.
   ChangedFileReader noise_store_reader_;
-  bool memory_dirty_ = false;
   std::unique_ptr<LearningSwitches> switches_;
   std::unique_ptr<LiveParams<CollisionLearnerLiveConfig>> live_;  // switch scale, recogniser thresholds
   std::uint32_t last_processed_ = 0;  // the command last stepped: where a learning switch falls
@@ -63,38 +67,30 @@ class CollisionLearnerNodelet : public nodelet::Nodelet {
 void CollisionLearnerNodelet::onInit() {
   ros::NodeHandle& nh = getNodeHandle();
   ros::NodeHandle& pnh = getPrivateNodeHandle();
-  std::string load_path, body_topic;
-  double max_probe_step = 0.2, stamp_tolerance = 0.0;
-  bool replay_switches = false;
+  CollisionLearnerNodeParams params;
+  std::string body_topic;
   try {
     ParamReader p = ParamReader::fromNodeHandle(pnh);
-    config_ = readCollisionLearnerConfig(p);
-    p.get("learning", config_.learning);
-    readStepPairing(p, max_probe_step, stamp_tolerance);
-    p.get("noise_store_path", noise_store_path_);
-    p.get("memory_path", memory_path_);
-    p.get("load_memory", load_path);
-    p.get("replay_learning_switches", replay_switches);
+    params = readCollisionLearnerNodeParams(p);
     body_topic = readBodyTopic(p);
     p.ignore("live");  // LiveParams' own copies
     p.rejectUnknown();
+    config_ = params.config;
     learner_ = std::make_unique<collision::CollisionLearner>(config_, std::make_shared<jacobian::JacobianGrid>(),
                                                              std::make_shared<vision::NoiseFeatureStore>());
   } catch (const std::exception& e) {
     NODELET_FATAL("invalid parameter %s", e.what());
     throw;
   }
-  try {
-    if (!load_path.empty()) learner_->loadMemory(load_path);
-  } catch (const std::exception& e) {
-    NODELET_ERROR("%s; starting with an empty memory (the file is left as it is)", e.what());
-    if (memory_path_ == load_path) memory_path_.clear();
-  }
-  assembler_ = std::make_unique<collision::StepAssembler<Frame>>(std::int64_t(stamp_tolerance * 1e9), 1e-6, max_probe_step);
+  noise_store_path_ = params.noise_store_path;
+  files_ = std::make_unique<CollisionLearnerFiles>(params, getName());
+  files_->load(*learner_);
+  assembler_ = std::make_unique<collision::StepAssembler<Frame>>(std::int64_t(params.stamp_tolerance * 1e9), 1e-6,
+                                                                  params.max_probe_step);
   state_pub_ = nh.advertise<CollisionState>("collision_state", 50);
-  pictures_ = std::make_unique<CollisionPictures>(nh, pnh);
+  pictures_ = std::make_unique<CollisionPictures>(nh, pnh, ros::Duration(params.stamp_tolerance));
   set_learning_srv_ = pnh.advertiseService("set_learning", &CollisionLearnerNodelet::onSetLearning, this);
-  switches_ = std::make_unique<LearningSwitches>(pnh, replay_switches);
+  switches_ = std::make_unique<LearningSwitches>(pnh, params.replay_switches);
   live_ = std::make_unique<LiveParams<CollisionLearnerLiveConfig>>(pnh, [this, &pnh] {
     ParamReader p = ParamReader::fromNodeHandle(pnh);
     const collision::CollisionLearnerConfig config = readCollisionLearnerConfig(p);
@@ -152,8 +148,9 @@ std::string CollisionLearnerNodelet::setLearning(bool on) {
       NODELET_WARN("%s: learning without the noise filter", e.what());
     }
   }
-  learner_->setLearning(on);
-  if (!on) saveMemory();
+  const std::string geometry = learner_->setLearning(on);
+  if (!geometry.empty()) NODELET_INFO("%s", geometry.c_str());
+  if (!on) files_->save(*learner_);
   switches_->announce(on, last_processed_);
   const std::string said = std::string("learning ") + (on ? "on" : "off") + " after command " +
                            std::to_string(last_processed_) + ", " + std::to_string(learner_->memory().size()) +
@@ -172,26 +169,16 @@ void CollisionLearnerNodelet::process() {
       if (!item.probe) learner_->resetBodyPosition();  // repositioned: where the body is now is unknown
       const auto& seen = item.cluster ? item.cluster : item.body;
       if (seen && seen->found) learner_->addBodyFeatures(item.pair.after->features, seen->members);
-      report = learner_->step(toStepInput(item.pair.before->features, item.pair.after->features, item.pair.step, item.body));
+      collision::StepInput input = toStepInput(item.pair.before->features, item.pair.after->features, item.pair.step, item.body);
+      input.after_depth = pictures_->depthAt(item.pair.after->msg->header.stamp);
+      report = learner_->step(input);
     } catch (const std::exception& e) {
       NODELET_ERROR_THROTTLE(1.0, "command %u: %s", item.pair.step.id, e.what());
       continue;
     }
     const std_msgs::Header& header = item.pair.after->msg->header;
     state_pub_.publish(CollisionStateConstPtr(toCollisionState(report, header, item.pair.step.id)));
-    memory_dirty_ = memory_dirty_ || !report.memorised.empty();
     pictures_->show(item.pair.after->features, report, header);
-  }
-}
-
-void CollisionLearnerNodelet::saveMemory() {
-  if (!memory_dirty_ || memory_path_.empty() || !learner_) return;
-  try {
-    learner_->saveMemory(memory_path_);
-    memory_dirty_ = false;
-    NODELET_INFO("wrote %zu collision-relevant features to %s", learner_->memory().size(), memory_path_.c_str());
-  } catch (const std::exception& e) {
-    NODELET_ERROR("%s", e.what());
   }
 }
 

@@ -1,5 +1,9 @@
 #include "collision_params.h"
 
+#include <ros/console.h>
+
+#include <filesystem>
+
 namespace visual_collision_learning {
 
 collision::CollisionLearnerConfig readCollisionLearnerConfig(ParamReader& p) {
@@ -44,6 +48,29 @@ collision::CollisionLearnerConfig readCollisionLearnerConfig(ParamReader& p) {
   consistent.get("max_size_ratio", c.consistent.max_size_ratio);
   consistent.get("min_matches", c.consistent.min_matches);
   consistent.rejectUnknown();
+  // One group for the geometric recogniser: what it learns and how it recognises share min_height_m and the
+  // body point's depth window.
+  ParamReader geometric = p.child("geometric");
+  geometric.get("table_stride_px", c.geometric_learning.table_stride_px);
+  geometric.get("table_tolerance_m", c.geometric_learning.table_tolerance_m);
+  geometric.get("min_height_m", c.geometric.min_height_m);
+  c.geometric_learning.min_height_m = c.geometric.min_height_m;
+  geometric.get("static_px", c.geometric_learning.static_px);
+  geometric.get("static_distance", c.geometric_learning.static_distance);
+  geometric.get("static_fraction", c.geometric_learning.static_fraction);
+  geometric.get("cluster_link_m", c.geometric_learning.cluster_link_m);
+  geometric.get("min_features", c.geometric_learning.min_features);
+  geometric.get("min_frames", c.geometric_learning.min_frames);
+  geometric.get("body_depth_radius_px", c.geometric.body_depth_radius_px);
+  c.geometric_learning.body_depth_radius_px = c.geometric.body_depth_radius_px;
+  geometric.get("match_distance", c.geometric.match_distance);
+  geometric.get("ratio", c.geometric.ratio);
+  geometric.get("ransac_iterations", c.geometric.ransac_iterations);
+  geometric.get("inlier_m", c.geometric.inlier_m);
+  geometric.get("min_inliers", c.geometric.min_inliers);
+  geometric.get("max_tilt_deg", c.geometric.max_tilt_deg);
+  geometric.get("contact_distance_m", c.geometric.contact_distance_m);
+  geometric.rejectUnknown();
   ParamReader scene = p.child("scene_memory");
   scene.get("enabled", c.scene_memory.enabled);
   scene.get("seen_px", c.scene_memory.seen_px);
@@ -57,11 +84,74 @@ collision::CollisionLearnerConfig readCollisionLearnerConfig(ParamReader& p) {
   return c;
 }
 
+CollisionLearnerNodeParams readCollisionLearnerNodeParams(ParamReader& p) {
+  CollisionLearnerNodeParams n;
+  n.config = readCollisionLearnerConfig(p);
+  p.get("learning", n.config.learning);
+  readStepPairing(p, n.max_probe_step, n.stamp_tolerance);
+  p.get("noise_store_path", n.noise_store_path);
+  p.get("memory_path", n.memory_path);
+  p.get("load_memory", n.load_memory);
+  p.get("geometry_path", n.geometry_path);
+  p.get("load_geometry", n.load_geometry);
+  p.get("replay_learning_switches", n.replay_switches);
+  return n;
+}
+
 void readStepPairing(ParamReader& p, double& max_probe_step, double& stamp_tolerance) {
   p.get("max_joint_step", max_probe_step);
   if (!(max_probe_step > 0 && max_probe_step < 3.2)) throw ParamError(p.fullName("max_joint_step") + ": in (0, 3.2) rad");
   p.get("stamp_tolerance", stamp_tolerance);
   if (!(stamp_tolerance >= 0 && stamp_tolerance < 10)) throw ParamError(p.fullName("stamp_tolerance") + ": must be in [0, 10) s");
+}
+
+CollisionLearnerFiles::CollisionLearnerFiles(const CollisionLearnerNodeParams& params, const std::string& node_name)
+    : name_(node_name),
+      load_memory_(params.load_memory),
+      load_geometry_(params.load_geometry),
+      memory_path_(params.memory_path),
+      geometry_path_(params.geometry_path) {}
+
+void CollisionLearnerFiles::load(collision::CollisionLearner& learner) {
+  const auto read = [this](const std::string& path, std::string& save_path, const char* what, auto load) {
+    if (path.empty()) return;
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) {  // e.g. a models folder made before the file existed: nothing to keep
+      ROS_WARN("%s: no %s at '%s': starting with an empty one", name_.c_str(), what, path.c_str());
+      return;
+    }
+    try {
+      load(path);
+    } catch (const std::exception& e) {
+      ROS_ERROR("%s: %s; starting with an empty %s (the file is left as it is)", name_.c_str(), e.what(), what);
+      if (save_path == path) save_path.clear();
+    }
+  };
+  read(load_memory_, memory_path_, "memory", [&learner](const std::string& f) { learner.loadMemory(f); });
+  read(load_geometry_, geometry_path_, "contact geometry", [&learner](const std::string& f) { learner.loadGeometry(f); });
+  memory_revision_ = learner.memory().revision();
+  geometry_revision_ = learner.geometry().revision;
+}
+
+void CollisionLearnerFiles::save(const collision::CollisionLearner& learner) {
+  const auto write = [this](std::uint64_t revision, std::uint64_t& saved, const std::string& path, auto save) {
+    if (revision == saved || path.empty()) return;
+    try {
+      ROS_INFO("%s: wrote %s to %s", name_.c_str(), save(path).c_str(), path.c_str());
+      saved = revision;
+    } catch (const std::exception& e) {
+      ROS_ERROR("%s: %s", name_.c_str(), e.what());
+    }
+  };
+  write(learner.memory().revision(), memory_revision_, memory_path_, [&learner](const std::string& path) {
+    learner.saveMemory(path);
+    return std::to_string(learner.memory().size()) + " collision-relevant features";
+  });
+  write(learner.geometry().revision, geometry_revision_, geometry_path_, [&learner](const std::string& path) {
+    learner.saveGeometry(path);
+    return "the contact geometry (" + std::to_string(learner.geometry().obstacle.size()) + " obstacle features, " +
+           std::to_string(learner.geometry().locus.size()) + " contact postures)";
+  });
 }
 
 }  // namespace visual_collision_learning

@@ -10,6 +10,7 @@ import rostest
 from visual_collision_learning.msg import CollisionState, ExperimentStatus, GroundTruthState
 
 CONTACT_M = 0.01
+CLEAR_M = 0.02  # an image this far from the box is no contact by any reading (the body 3 cm or more off the locus)
 
 
 def summary(states):
@@ -26,8 +27,10 @@ class CollisionLearningTest(unittest.TestCase):
     def test_memorises_at_contact_and_recognises_at_the_box(self):
         rospy.init_node('test_collision_learning')
         memory_path = rospy.get_param('~memory_path')
-        if os.path.exists(memory_path):
-            os.remove(memory_path)
+        geometry_path = rospy.get_param('~geometry_path')
+        for path in (memory_path, geometry_path):
+            if os.path.exists(path):
+                os.remove(path)
         lock = threading.Lock()
         done = threading.Event()
         states, distances, sets = {}, {}, {}
@@ -67,16 +70,39 @@ class CollisionLearningTest(unittest.TestCase):
             self.assertTrue(all(i in states for i in test), 'a test image got no collision_state')
             contact = [i for i in test if distances.get(i, 1.0) <= CONTACT_M]
             self.assertGreater(len(contact), 0, 'the test set has no contact image')
-            recognised = [i for i in contact if states[i].collision]
-            self.assertGreater(len(recognised), 0, 'no contact image of the test set was recognised as a collision')
-            for i in recognised:
-                self.assertGreater(len(states[i].collision_features), 0)
+            # The memorised features, by the consistent recogniser (the default is the geometric one).
+            names = list(states[test[0]].recognizer_names)
+            self.assertIn('consistent', names)
+            consistent = names.index('consistent')
+            recognised = [i for i in contact if states[i].recognizer_collision[consistent]]
+            self.assertGreater(len(recognised), 0, 'no contact image of the test set was recognised as a collision by '
+                                                   'the memorised features (consistent recogniser)')
+            # The default recogniser's verdict comes with where it saw the collision.
+            for i in test:
+                if states[i].collision:
+                    self.assertGreater(len(states[i].collision_features), 0)
+            # The geometric recogniser: the body where pushes were blocked, relative to the box.
+            self.assertIn('geometric', names)
+            geometric = {i: states[i].recognizer_collision[names.index('geometric')] for i in test}
+            self.assertTrue(any(geometric[i] for i in contact),
+                            'the geometric recogniser recognised none of %d contact images' % len(contact))
+            clear = [i for i in test if distances.get(i, 0.0) > CLEAR_M]
+            fired = [(i, round(distances[i], 3)) for i in clear if geometric[i]]
+            self.assertEqual(fired, [], 'the geometric recogniser fired on images well away from the box')
         # The memory was written when learning was switched off, checked and whole.
         self.assertTrue(os.path.exists(memory_path), memory_path)
         with open(memory_path) as f:
             text = f.read()
         self.assertIn('format: vcl_collision_features', text)
         self.assertTrue(text.rstrip().splitlines()[-1].startswith('checksum_fnv1a64: '))
+        # And the contact geometry: the box's features and the contact postures.
+        self.assertTrue(os.path.exists(geometry_path), geometry_path)
+        with open(geometry_path) as f:
+            text = f.read()
+        self.assertIn('format: vcl_contact_geometry', text)
+        counts = dict(line.split(': ') for line in text.splitlines() if line.split(': ')[0] in ('obstacle_count', 'locus_count'))
+        self.assertGreater(int(counts['obstacle_count']), 3, 'too few obstacle features learnt')
+        self.assertGreater(int(counts['locus_count']), 0, 'no contact posture learnt')
 
 
 if __name__ == '__main__':
