@@ -137,7 +137,7 @@ collision_learner:            # paper Sec. 3.3: switched state-transition models
   learning: false             # the driver switches it on for learning and off for the test sets
   max_joint_step: 0.2         # larger commands reposition the arm: no transition is assessed [rad]
   stamp_tolerance: 0.0        # [s] between a step and its image (a camera's latency on a real arm)
-  recognizers: [consistent, paper, geometric]   # the first is the default (the planner's); all run on every image
+  recognizers: [geometric, consistent, paper]   # the first is the default (the planner's); all run on every image
   emerged_since_last_move: false     # true: a push that cannot move is compared with the frame before the last move
   emerged_every_step: false   # true: every step's frames compared for emerged features (their count, the debug
                               # image); false: only where they are memorised, off the closed loop's path (~10 ms)

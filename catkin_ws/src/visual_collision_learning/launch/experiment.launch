@@ -16,6 +16,7 @@
   <arg name="models_dir" default="" doc="the models/ folder of an earlier run: every learner starts from its saved model there (noise_features, body_model, jacobian, collision_features, planner .yml), so the phases that made them may be skipped (phases:=); a missing file is reported by its learner"/>
   <arg name="compare" default="" doc="comma-separated results dirs of other runs (e.g. another noise level) shown beside this one in report.md"/>
   <arg name="noise" default="" doc="camera noise stddev [grey levels] over the scene's simulation/pixel_noise_stddev; empty: the scene's"/>
+  <arg name="stop_at_contact" default="" doc="true: a blocked command stops the arm at its last free sub-step, as a real arm stops at a contact; false: it leaves the arm where it was (what every experiment ran with before this argument); empty: the scene's simulation/stop_at_contact (true in every scene of config/scenes)"/>
   <arg name="sift_scale" default="" doc="SIFT on the image scaled by this (feature_extractor/image_scale); 0.5 runs the experiment ~3x faster, with fewer and coarser keypoints (see README); empty: the config's"/>
   <arg name="manager" default="vcl_manager"/>
   <arg name="distributed" default="false" doc="true: every nodelet its own process (nodelet standalone), talking over ROS's transport, so the stack can spread over machines; false: one manager, zero-copy"/>
@@ -35,6 +36,7 @@
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="noise" value="$(arg noise)"/>
+    <arg name="stop_at_contact" value="$(arg stop_at_contact)"/>
     <arg name="distributed" value="$(arg distributed)"/>
   </include>
 

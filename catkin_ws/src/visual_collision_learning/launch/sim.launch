@@ -4,7 +4,7 @@
   <arg name="rviz" default="false"/>
   <arg name="manager" default="vcl_manager"/>
   <arg name="start_manager" default="true" doc="false: load into an existing manager named $(arg manager)"/>
-  <arg name="stop_at_contact" default="false"/>
+  <arg name="stop_at_contact" default="" doc="true: a blocked command stops the arm at its last free sub-step (a real arm stopped by the contact); false: it leaves the arm where it was; empty: the scene's simulation/stop_at_contact"/>
   <arg name="noise" default="" doc="camera noise stddev [grey levels] over the scene's; empty: the scene's"/>
 
   <arg name="distributed" default="false" doc="true: the simulator its own process (nodelet standalone), no manager"/>
@@ -15,7 +15,7 @@
   <node pkg="nodelet" type="nodelet" name="simulator"
         args="$(eval ('standalone' if distributed else 'load') + ' visual_collision_learning/Simulator' + ('' if distributed else ' ' + manager + ' --no-bond'))" output="screen">
     <rosparam command="load" file="$(arg scene)"/>
-    <param name="simulation/stop_at_contact" value="$(arg stop_at_contact)"/>
+    <param if="$(eval stop_at_contact != '')" name="simulation/stop_at_contact" value="$(arg stop_at_contact)"/>
     <param if="$(eval noise != '')" name="simulation/pixel_noise_stddev" value="$(arg noise)"/>
   </node>
 
