@@ -852,11 +852,12 @@ def bar_figure(m, path):
 # Figures drawn from the models a run leaves (results_dir/models/*.yml), beside metrics.json. Each figure function
 # returns None when it drew, else why not (a sentence for the report), and never raises on missing or bad input.
 MODEL_FORMATS = {'planner.yml': 'vcl_planner_model', 'jacobian.yml': 'vcl_jacobian_grid',
-                 'collision_features.yml': 'vcl_collision_features'}
+                 'collision_features.yml': 'vcl_collision_features', 'contact_geometry.yml': 'vcl_contact_geometry'}
 CONFUSION_FIGURE = 'collision_confusion.png'
 VALUE_FIGURE = 'value_function.png'
 JACOBIAN_GRID_FIGURE = 'jacobian_grid.png'
 COLLISION_FEATURES_FIGURE = 'collision_features_all.png'
+CONTACT_GEOMETRY_FIGURE = 'contact_geometry.png'
 # The planner's discount: config/experiment.yaml's planner.value_iteration.gamma and the paper's (Sec. 4.4). The run
 # does not record it; it changes only the colours of value_function.png, not the steps or the greedy actions.
 PLANNER_GAMMA = 0.9
@@ -1285,6 +1286,64 @@ def collision_features_figure(results_dir, figures, path):
     return None
 
 
+def contact_geometry_figure(results_dir, figures, path):
+    """figures/contact_geometry.png: what the geometric recogniser learnt (models/contact_geometry.yml): the obstacle's
+    features where they were seen, coloured by their height above the table, and the contact locus (the body point at
+    every blocked posture), projected with the intrinsics the features' own pixels and 3-D points give."""
+    model, why = load_model(results_dir, 'contact_geometry.yml')
+    if model is None:
+        return 'not drawn: %s (no learning session with a contact, or the run predates the file)' % why
+    feats = [f for f in model.get('obstacle') or [] if isinstance(f, dict) and len(f.get('p') or []) == 3]
+    locus = np.array([e['p'] for e in model.get('locus') or [] if isinstance(e, dict) and len(e.get('p') or []) == 3],
+                     dtype=float).reshape(-1, 3)
+    if len(feats) < 2 or not len(locus):
+        return 'not drawn: models/contact_geometry.yml holds %d obstacle feature(s) and %d contact posture(s)' % (
+            len(feats), len(locus))
+    p = np.array([f['p'] for f in feats], dtype=float)
+    uv = np.array([[f['u'], f['v']] for f in feats], dtype=float)
+    # u = fx X / Z + cx (and v alike): a line fit per axis over the features, so no camera_info is needed.
+    proj = []
+    for axis in (0, 1):
+        fit = np.polyfit(p[:, axis] / p[:, 2], uv[:, axis], 1)
+        proj.append(np.polyval(fit, locus[:, axis] / locus[:, 2]))
+    locus_uv = np.stack(proj, axis=1)
+    table = model.get('table') or {}
+    normal, offset = np.array(table.get('normal') or [0, 0, -1], dtype=float), float(table.get('offset') or 0.0)
+    height = (p @ normal + offset) * 100.0
+    image, why_blank = reach_camera_image(figures, 'reaching')
+    if image is None:
+        w, h = (int(np.ceil(max(1.0, v) * 1.05)) for v in np.vstack([uv, locus_uv]).max(axis=0))
+        background, source = np.ones((h, w)), '%s: a blank image' % why_blank
+    else:
+        background, source = faded(image), 'over the reaching demo\'s camera image, which has no obstacle'
+        h, w = background.shape[:2]
+    fig, ax = plt.subplots(figsize=(8, 8.0 * h / w + 1.0))
+    ax.imshow(background, cmap='gray', vmin=0, vmax=1)
+    sc = ax.scatter(uv[:, 0], uv[:, 1], c=height, cmap='viridis', s=30, marker='s', edgecolors='black',
+                    linewidths=0.4, zorder=2)
+    ax.scatter(locus_uv[:, 0], locus_uv[:, 1], s=10, color='red', edgecolors='darkred', linewidths=0.3, zorder=3)
+    bar = fig.colorbar(sc, ax=ax, fraction=0.04, pad=0.02)
+    bar.formatter.set_useOffset(False)
+    bar.update_ticks()
+    bar.set_label('obstacle feature height above the table [cm]', fontsize=8)
+    ax.set_xlim(-0.5, w - 0.5)
+    ax.set_ylim(h - 0.5, -0.5)
+    ax.set_xlabel('u [px]', fontsize=8)
+    ax.set_ylabel('v [px]', fontsize=8)
+    ax.tick_params(labelsize=7)
+    handles = [matplotlib.lines.Line2D([], [], linestyle='none', marker='s', color='gold', markeredgecolor='black',
+                                       label='obstacle feature (colour: height)'),
+               matplotlib.lines.Line2D([], [], linestyle='none', marker='o', markersize=4, color='red',
+                                       markeredgecolor='darkred', label='body point at a blocked posture (the locus)')]
+    ax.legend(handles=handles, loc='upper center', bbox_to_anchor=(0.5, -0.09), ncol=2, fontsize=7, frameon=False)
+    ax.set_title('What the geometric recogniser learnt: %d obstacle features, %d contact postures, %s frames\n(%s)' % (
+        len(feats), len(locus), model.get('learning_frames', '?'), source), fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return None
+
+
 def safely(draw, *args):
     """draw(*args), a figure function: None when drawn, else why not; an unforeseen error in its input becomes the
     reason instead of costing the whole report."""
@@ -1332,7 +1391,8 @@ def jacobian_figure_lines(m, results_dir, figures):
 
 
 def collision_figure_lines(m, results_dir, figures):
-    """After the Table 1 tables: figures/collision_confusion.png and figures/collision_features_all.png."""
+    """After the Table 1 tables: figures/collision_confusion.png, figures/collision_features_all.png and
+    figures/contact_geometry.png."""
     why_not = safely(collision_confusion_figure, m, os.path.join(figures, CONFUSION_FIGURE))
     lines = figure_lines(why_not, CONFUSION_FIGURE, 'collision detection confusion matrices',
                          'Confusion matrices of collision detection (paper Table 1): the paper\'s beside ours at '
@@ -1342,6 +1402,10 @@ def collision_figure_lines(m, results_dir, figures):
     lines += [''] + figure_lines(why_not, COLLISION_FEATURES_FIGURE, 'all acquired collision-relevant features',
                                  'All acquired collision-relevant features (paper Fig. 8(b)), red circles of their '
                                  'SIFT size, and the body positions they were memorised at, green.', figures)
+    why_not = safely(contact_geometry_figure, results_dir, figures, os.path.join(figures, CONTACT_GEOMETRY_FIGURE))
+    lines += [''] + figure_lines(why_not, CONTACT_GEOMETRY_FIGURE, 'the contact geometry',
+                                 'What the geometric recogniser learnt at A: the obstacle\'s features (squares, by '
+                                 'height above the table) and the body point at every blocked posture (red).', figures)
     return lines + ['']
 
 
@@ -1397,6 +1461,7 @@ PAPER_COUNTERPART = [
     (CONFUSION_FIGURE, 'Table 1'),
     ('collision_features_*.png', 'Fig. 4 (features that emerged at a collision, live from the learner)'),
     (COLLISION_FEATURES_FIGURE, 'Fig. 8(b), all acquired collision-relevant features'),
+    (CONTACT_GEOMETRY_FIGURE, 'none (ours: the geometric recogniser\'s obstacle and contact locus)'),
     (VALUE_FIGURE, 'none (Sec. 3.4, Eq. 7-8; shows why Fig. 10 detours)'),
     ('reaching.png', 'Fig. 9'),
     ('avoidance.png', 'Fig. 10'),
