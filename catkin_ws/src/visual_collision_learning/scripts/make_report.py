@@ -26,6 +26,7 @@ import matplotlib.collections  # noqa: E402
 import matplotlib.lines  # noqa: E402
 import matplotlib.patches  # noqa: E402
 import matplotlib.patheffects  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -1319,12 +1320,15 @@ def contact_geometry_figure(results_dir, figures, path):
         h, w = background.shape[:2]
     fig, ax = plt.subplots(figsize=(8, 8.0 * h / w + 1.0))
     ax.imshow(background, cmap='gray', vmin=0, vmax=1)
-    sc = ax.scatter(uv[:, 0], uv[:, 1], c=height, cmap='viridis', s=30, marker='s', edgecolors='black',
-                    linewidths=0.4, zorder=2)
+    # At least a centimetre of colour range: a box's top is one height, and float noise is no information.
+    low, high = float(np.min(height)), float(np.max(height))
+    if high - low < 1.0:
+        low, high = (low + high) / 2 - 0.5, (low + high) / 2 + 0.5
+    sc = ax.scatter(uv[:, 0], uv[:, 1], c=height, cmap='viridis', vmin=low, vmax=high, s=30, marker='s',
+                    edgecolors='black', linewidths=0.4, zorder=2)
     ax.scatter(locus_uv[:, 0], locus_uv[:, 1], s=10, color='red', edgecolors='darkred', linewidths=0.3, zorder=3)
     bar = fig.colorbar(sc, ax=ax, fraction=0.04, pad=0.02)
-    bar.formatter.set_useOffset(False)
-    bar.update_ticks()
+    bar.ax.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter('%.1f'))
     bar.set_label('obstacle feature height above the table [cm]', fontsize=8)
     ax.set_xlim(-0.5, w - 0.5)
     ax.set_ylim(h - 0.5, -0.5)
