@@ -1239,6 +1239,16 @@ def jacobian_grid_figure(results_dir, path):
     return None
 
 
+def obstacle_free_background(figures, points):
+    """(image, where it comes from) to draw learnt features over: the reaching demo's camera image faded (no obstacle
+    in it: the learning place's box is in no saved image), else a blank one just larger than the points [px]."""
+    image, why_blank = reach_camera_image(figures, 'reaching')
+    if image is None:
+        w, h = (int(np.ceil(max(1.0, v) * 1.05)) for v in points.max(axis=0))
+        return np.ones((h, w)), '%s: a blank image' % why_blank
+    return faded(image), 'over the reaching demo\'s camera image, which has no obstacle'
+
+
 def collision_features_figure(results_dir, figures, path):
     """figures/collision_features_all.png: every feature models/collision_features.yml holds (paper Fig. 8(b)), a
     red circle of its SIFT size, and the body position it was memorised at, over the reaching demo's camera image
@@ -1254,13 +1264,8 @@ def collision_features_figure(results_dir, figures, path):
     size = np.array([e['size'] if finite_number(e.get('size')) else 2.0 for e in entries], dtype=float)
     body = points_px([e.get('body') for e in entries])
     body = body[np.isfinite(body).all(axis=1)]
-    image, why_blank = reach_camera_image(figures, 'reaching')
-    if image is None:
-        w, h = (int(np.ceil(max(1.0, v) * 1.05)) for v in np.vstack([xy, body]).max(axis=0))
-        background, source = np.ones((h, w)), '%s: a blank image' % why_blank
-    else:
-        background, source = faded(image), 'over the reaching demo\'s camera image, which has no obstacle'
-        h, w = background.shape[:2]
+    background, source = obstacle_free_background(figures, np.vstack([xy, body]))
+    h, w = background.shape[:2]
     fig, ax = plt.subplots(figsize=(8, 8.0 * h / w + 1.0))
     ax.imshow(background, cmap='gray', vmin=0, vmax=1)
     # Radius half the SIFT size (as the debug images draw them), at least 2 px to stay visible.
@@ -1311,13 +1316,8 @@ def contact_geometry_figure(results_dir, figures, path):
     table = model.get('table') or {}
     normal, offset = np.array(table.get('normal') or [0, 0, -1], dtype=float), float(table.get('offset') or 0.0)
     height = (p @ normal + offset) * 100.0
-    image, why_blank = reach_camera_image(figures, 'reaching')
-    if image is None:
-        w, h = (int(np.ceil(max(1.0, v) * 1.05)) for v in np.vstack([uv, locus_uv]).max(axis=0))
-        background, source = np.ones((h, w)), '%s: a blank image' % why_blank
-    else:
-        background, source = faded(image), 'over the reaching demo\'s camera image, which has no obstacle'
-        h, w = background.shape[:2]
+    background, source = obstacle_free_background(figures, np.vstack([uv, locus_uv]))
+    h, w = background.shape[:2]
     fig, ax = plt.subplots(figsize=(8, 8.0 * h / w + 1.0))
     ax.imshow(background, cmap='gray', vmin=0, vmax=1)
     # At least a centimetre of colour range: a box's top is one height, and float noise is no information.

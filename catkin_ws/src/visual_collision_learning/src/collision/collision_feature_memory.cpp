@@ -2,7 +2,6 @@
 
 #include <atomic>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <stdexcept>
 #include <opencv2/core/hal/hal.hpp>
@@ -164,23 +163,12 @@ void CollisionFeatureMemory::save(const std::string& path) const {
     putPair(out, e.dq);
     out += ", body: ";
     putPair(out, e.body_px);
-    out += ", d: [";
-    for (int c = 0; c < vision::kDescriptorSize; ++c) {
-      if (c > 0) out += ", ";
-      appendNumber(out, e.descriptor[static_cast<std::size_t>(c)]);
-    }
-    out += "]}\n";
+    out += ", d: ";
+    appendNumberList(out, e.descriptor.data(), e.descriptor.size());
+    out += "}\n";
   }
   appendChecksumLine(out);
-  // As the other learners' model files: a results folder not made yet (the phases that would have made it were
-  // skipped with models_dir) is made, rather than the memory lost.
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  try {
-    if (!parent.empty()) std::filesystem::create_directories(parent);
-  } catch (const std::filesystem::filesystem_error& e) {
-    throw std::runtime_error("cannot write '" + path + "': cannot make its folder: " + e.what());
-  }
-  writeFileAtomically(path, out);
+  writeModelFile(path, out);
 }
 
 CollisionFeatureMemory CollisionFeatureMemory::load(const std::string& path, const CollisionMemoryConfig& config) {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -277,12 +276,9 @@ void ContactGeometry::save(const std::string& path) const {
     appendNumber(out, f.pixel.y());
     out += ", size: ";
     appendNumber(out, f.size);
-    out += ", d: [";
-    for (int c = 0; c < vision::kDescriptorSize; ++c) {
-      if (c > 0) out += ", ";
-      appendNumber(out, f.descriptor[static_cast<std::size_t>(c)]);
-    }
-    out += "]}\n";
+    out += ", d: ";
+    appendNumberList(out, f.descriptor.data(), f.descriptor.size());
+    out += "}\n";
   }
   out += "locus_count: " + std::to_string(locus.size()) + "\nlocus:\n";
   for (const Eigen::Vector3d& p : locus) {
@@ -292,13 +288,7 @@ void ContactGeometry::save(const std::string& path) const {
     out += "}\n";
   }
   appendChecksumLine(out);
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  try {
-    if (!parent.empty()) std::filesystem::create_directories(parent);
-  } catch (const std::filesystem::filesystem_error& e) {
-    throw std::runtime_error("cannot write '" + path + "': cannot make its folder: " + e.what());
-  }
-  writeFileAtomically(path, out);
+  writeModelFile(path, out);
 }
 
 ContactGeometry ContactGeometry::load(const std::string& path) {

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -25,6 +26,16 @@ void writeFileAtomically(const std::string& path, const std::string& bytes) {
   const bool closed = std::fclose(f) == 0;
   if (!written || !closed) fail("cannot write the temporary file '" + tmp + "'");
   if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename '" + tmp + "' over it");
+}
+
+void writeModelFile(const std::string& path, const std::string& bytes) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  try {
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+  } catch (const std::filesystem::filesystem_error& e) {
+    throw std::runtime_error("cannot write '" + path + "': cannot make its folder: " + e.what());
+  }
+  writeFileAtomically(path, bytes);
 }
 
 std::string readWholeFile(const std::string& path) {

@@ -50,6 +50,15 @@ void appendYamlNumber(std::string& out, double v) {
   }
 }
 
+void appendNumberList(std::string& out, const float* v, std::size_t n) {
+  out += '[';
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0) out += ", ";
+    appendNumber(out, v[i]);
+  }
+  out += ']';
+}
+
 void appendChecksumLine(std::string& out) {
   out += kChecksumLinePrefix + toHex64(fnv1a64(out.data(), out.size())) + "\n";
 }

@@ -1,5 +1,7 @@
 #include "visual_collision_learning/common/text_model_file.h"
 
+#include "visual_collision_learning/common/atomic_file.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -232,4 +234,32 @@ TEST(TextModelFile, AFactoryThatMakesNothingIsALogicError) {
   const vcl::TextFileErrorFactory nothing = [](const std::string&) { return std::exception_ptr(); };
   EXPECT_THROW(vcl::throwTextFileError(nothing, "p"), std::logic_error);
   EXPECT_THROW(vcl::throwTextFileError(vcl::TextFileErrorFactory(), "p"), std::logic_error);
+}
+
+TEST(TextModelFile, ANumberListIsWrittenAsAYamlFlowSequence) {
+  std::string out;
+  const float v[3] = {0.5f, -2.0f, 1e-3f};
+  visual_collision_learning::appendNumberList(out, v, 3);
+  EXPECT_EQ(out, "[0.5, -2, 0.00100000005]");
+  out.clear();
+  visual_collision_learning::appendNumberList(out, v, 0);
+  EXPECT_EQ(out, "[]");
+}
+
+TEST(TextModelFile, AModelFileMakesItsMissingFolderAndIsWrittenWhole) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("vcl_model_file_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const std::string path = (dir / "models" / "m.yml").string();
+  visual_collision_learning::writeModelFile(path, "format: x\n");
+  EXPECT_EQ(visual_collision_learning::readWholeFile(path), "format: x\n");
+  // A folder that cannot be made: a file stands where it should be.
+  const std::string blocked = (dir / "models" / "m.yml" / "n.yml").string();
+  try {
+    visual_collision_learning::writeModelFile(blocked, "x");
+    ADD_FAILURE() << "wrote under a file";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot make its folder"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }

@@ -35,6 +35,9 @@ void appendNumber(std::string& out, float v);
 /// appendNumber, except that NaN and the infinities are written in YAML's spelling: .nan, .inf, -.inf.
 void appendYamlNumber(std::string& out, double v);
 
+/// Appends "[v0, v1, ...]": n floats as appendNumber writes them (a SIFT descriptor's line).
+void appendNumberList(std::string& out, const float* v, std::size_t n);
+
 /// What the last line of every model file begins with.
 extern const char kChecksumLinePrefix[];  // "checksum_fnv1a64: "
 /// Appends "checksum_fnv1a64: <16 lower-case hex digits>\n": the 64-bit FNV-1a of all of `out` so far.
