@@ -1,7 +1,8 @@
 // The collision learner (paper Sec. 3.3): for every command, the state-transition models' predictions of the
 // body against what was seen, the responsible model, and, when the static model takes over, the features
-// that emerged, memorised; every image is searched for memorised features. It reads features, steps, the body
-// (`body/tracked` by default) and the Jacobian grid only, so it runs on a real arm's camera and joint topics unchanged.
+// that emerged, memorised; every image is searched for memorised features, and for the body where pushes were
+// blocked against the obstacle (the geometric recogniser, from depth). It reads features, steps, the body
+// (`body/tracked` by default), the Jacobian grid and the camera's depth only: a real arm's topics too.
 #include "body_tracking_conversions.h"  // readBodyTopic, and the ParamReader
 #include "collision_conversions.h"
 #include "collision_params.h"
