@@ -92,7 +92,10 @@ void BM_ContactLearningFrame(benchmark::State& state) {
   Scene scene(600);
   collision::ContactGeometryLearner learner;
   learner.addFrame(scene.frame, *scene.depth);
-  learner.addContact(scene.body, *scene.depth);  // the reference
+  if (!learner.addContact(scene.body, *scene.depth).empty()) {  // the reference
+    state.SkipWithError("no reference frame: the static check would not run");
+    return;
+  }
   for (auto _ : state) benchmark::DoNotOptimize(learner.addFrame(scene.frame, *scene.depth));
 }
 BENCHMARK(BM_ContactLearningFrame)->Unit(benchmark::kMillisecond);

@@ -378,6 +378,10 @@ ContactGeometry ContactGeometry::load(const std::string& path) {
   });
   const long long n_locus = keyInteger("locus_count: ");
   if (n_locus < 1) throw ContactGeometryFileError(path, "locus_count " + std::to_string(n_locus) + ": no contact posture");
+  if (n_locus > static_cast<long long>(kMaxLocus)) {
+    throw ContactGeometryFileError(path, "locus_count " + std::to_string(n_locus) + ", more than the " +
+                                             std::to_string(kMaxLocus) + " a learner keeps");
+  }
   entries("locus:", n_locus, [&](TextLineReader& r) {
     r.expect("p: ");
     g.locus.push_back(vector3(r));

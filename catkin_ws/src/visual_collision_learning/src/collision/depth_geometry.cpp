@@ -77,7 +77,8 @@ Eigen::Vector3d DepthImage::backProject(double u, double v, double z) const {
 }
 
 std::optional<Eigen::Vector3d> DepthImage::pointAt(double u, double v, int radius_px) const {
-  if (!(std::isfinite(u) && std::isfinite(v))) return std::nullopt;
+  // Outside the image (and so never converted: a huge coordinate would not fit an int).
+  if (!(u > -0.5 && v > -0.5 && u < width - 0.5 && v < height - 0.5)) return std::nullopt;
   // The nearest pixel, as SIFT's keypoints place pixel centres at integer coordinates.
   const int ui = static_cast<int>(std::lround(u)), vi = static_cast<int>(std::lround(v));
   if (ui < 0 || vi < 0 || ui >= width || vi >= height) return std::nullopt;

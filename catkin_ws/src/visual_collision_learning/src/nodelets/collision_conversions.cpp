@@ -111,22 +111,17 @@ CollisionStatePtr toCollisionState(const collision::StepReport& r, const std_msg
 }
 
 void MemoryMarkers::add(const vision::FeatureSet& frame, const std::vector<int>& indices,
-                        const sensor_msgs::Image& depth, const sensor_msgs::CameraInfo& info) {
-  const cv::Mat z = cv_bridge::toCvCopy(depth, sensor_msgs::image_encodings::TYPE_32FC1)->image;
-  const double fx = info.K[0], fy = info.K[4], cx = info.K[2], cy = info.K[5];
-  if (!(fx > 0 && fy > 0)) return;
-  frame_ = depth.header.frame_id;
+                        const collision::DepthImage& depth, const std::string& frame_id) {
+  frame_ = frame_id;
   for (int i : indices) {
     if (i < 0 || static_cast<std::size_t>(i) >= frame.size()) continue;
     const vision::Keypoint& k = frame.keypoints[static_cast<std::size_t>(i)];
-    const int u = static_cast<int>(std::lround(k.x)), v = static_cast<int>(std::lround(k.y));
-    if (u < 0 || v < 0 || u >= z.cols || v >= z.rows) continue;
-    const float d = z.at<float>(v, u);
-    if (!std::isfinite(d)) continue;
+    const auto x = depth.pointAt(k.x, k.y);
+    if (!x) continue;
     geometry_msgs::Point p;
-    p.x = (k.x - cx) / fx * d;
-    p.y = (k.y - cy) / fy * d;
-    p.z = d;
+    p.x = x->x();
+    p.y = x->y();
+    p.z = x->z();
     points_.push_back(p);
   }
 }
@@ -232,8 +227,8 @@ void CollisionPictures::show(const vision::FeatureSet& after, const collision::S
                              const std_msgs::Header& header) {
   std::lock_guard<std::mutex> lock(mutex_);
   const sensor_msgs::ImageConstPtr depth = depths_.nearest(header.stamp, depth_tolerance_), image = images_.get(header.stamp);
-  if (!report.memorised.empty() && depth && info_) {
-    markers_.add(after, report.memorised, *depth, *info_);
+  if (!report.memorised.empty() && depth && converted_.second && converted_.first == header.stamp) {
+    markers_.add(after, report.memorised, *converted_.second, depth->header.frame_id);
     markers_pub_.publish(visualization_msgs::MarkerArrayConstPtr(markers_.message(header)));
   }
   if (debug_pub_.getNumSubscribers() > 0 && image) {

@@ -56,9 +56,10 @@ collision::DepthImage toDepthImage(const sensor_msgs::Image& depth, const sensor
 /// The memorised features as 3-D points (stereo depth at the keypoint, left optical frame), for rviz.
 class MemoryMarkers {
  public:
-  /// Adds frame.keypoints[i] for each i, where the depth (32FC1 [m]) is finite; others are skipped.
-  void add(const vision::FeatureSet& frame, const std::vector<int>& indices, const sensor_msgs::Image& depth,
-           const sensor_msgs::CameraInfo& info);
+  /// Adds frame.keypoints[i] for each i where the depth holds a valid value; others are skipped. frame_id: the
+  /// depth image's frame.
+  void add(const vision::FeatureSet& frame, const std::vector<int>& indices, const collision::DepthImage& depth,
+           const std::string& frame_id);
   /// One SPHERE_LIST in the depth image's frame.
   visualization_msgs::MarkerArrayPtr message(const std_msgs::Header& header) const;
   std::size_t size() const { return points_.size(); }

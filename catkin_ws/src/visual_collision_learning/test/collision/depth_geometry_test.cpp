@@ -29,6 +29,8 @@ TEST(DepthImage, BackProjectsTheMedianOfTheValidDepthsAround) {
   EXPECT_FALSE(d.pointAt(-3.0, 10.0));
   EXPECT_FALSE(d.pointAt(10.0, kHeight + 1.0));
   EXPECT_FALSE(d.pointAt(std::nan(""), 10.0));
+  EXPECT_FALSE(d.pointAt(1e300, 10.0));  // never converted to a pixel index
+  EXPECT_FALSE(d.pointAt(10.0, -1e300));
 }
 
 TEST(DepthImage, SaysWhatMakesItUnusable) {

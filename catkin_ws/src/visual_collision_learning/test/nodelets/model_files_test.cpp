@@ -1,4 +1,5 @@
-// Every model file kind a run writes — noise store, body model, Jacobian grid, collision features, planner model —
+// Every model file kind a run writes — noise store, body model, Jacobian grid, collision features, contact geometry,
+// planner model —
 // against every way a file can be unusable: corrupt (an edited value), truncated, another format version, made for
 // another arm (descriptor length, grid spec, planner grid), and a save interrupted before its rename. Each is refused
 // naming the file and the reason, and left byte for byte as it was. The per-kind tests (test/<module>/) go into each
@@ -8,6 +9,7 @@
 #include "../support/model_file_test_support.h"
 
 #include "visual_collision_learning/collision/collision_feature_memory.h"
+#include "visual_collision_learning/collision/contact_geometry.h"
 #include "visual_collision_learning/jacobian/jacobian_estimator.h"
 #include "visual_collision_learning/jacobian/jacobian_grid_io.h"
 #include "visual_collision_learning/planning/planner_model.h"
@@ -118,6 +120,23 @@ void saveCollisionFeatures(const std::string& path, int n) {
   memory.save(path);
 }
 
+void saveContactGeometry(const std::string& path, int n) {
+  collision::ContactGeometry g;
+  g.table.normal = Eigen::Vector3d(0.0, 0.0, -1.0);
+  g.table.offset = 0.91;
+  g.learning_frames = 12;
+  for (int k = 0; k < std::max(3, n); ++k) {
+    collision::ObstacleFeature f;
+    f.point = Eigen::Vector3d(0.01 * k, 0.02 * (k % 2), 0.76);
+    f.pixel = Eigen::Vector2d(300.0 + k, 200.0);
+    f.size = 4.0f;
+    f.descriptor[static_cast<std::size_t>(k % vision::kDescriptorSize)] = 100.0f + k;
+    g.obstacle.push_back(f);
+  }
+  for (int k = 0; k < n; ++k) g.locus.emplace_back(0.1, 0.001 * k, 0.8);
+  g.save(path);
+}
+
 void savePlanner(const std::string& path, int n) {
   planning::PlannerModel m;
   m.grid = {141.25, 389.5, 77.75, 266.5, 10, 8};
@@ -160,6 +179,7 @@ std::vector<ModelKind> kinds() {
   auto body_load = [](const std::string& p) { vision::BodyModel::load(p); };
   auto jacobian_load = [](const std::string& p) { loadJacobian(p, gridSpec()); };
   auto collision_load = [](const std::string& p) { collision::CollisionFeatureMemory::load(p); };
+  auto geometry_load = [](const std::string& p) { collision::ContactGeometry::load(p); };
   auto planner_load = [](const std::string& p) { loadPlanner(p, 10, 8); };
   auto byte = [](std::size_t at, char value) {
     return [at, value](std::string b) {
@@ -209,6 +229,12 @@ std::vector<ModelKind> kinds() {
         {"version", text("version: 1\n", "version: 2\n"), collision_load, "unsupported format version 2"},
         {"another descriptor length", text("descriptor_size: 128", "descriptor_size: 64"), collision_load,
          "descriptor size 64, expected 128"}}},
+      {"contact geometry", "contact_geometry.yml", saveContactGeometry, geometry_load,
+       {{"corrupt", text("learning_frames: 12", "learning_frames: 13"), geometry_load, "checksum mismatch"},
+        {"truncated", truncate, geometry_load, "truncated"},
+        {"version", text("version: 1\n", "version: 2\n"), geometry_load, "unsupported format version 2"},
+        {"another descriptor length", text("descriptor_size: 128", "descriptor_size: 64"), geometry_load,
+         "descriptor size 64, expected 128"}}},
       {"planner model", "planner.yml", savePlanner, planner_load,
        {{"corrupt", text("x_max: 389.5", "x_max: 389.25"), planner_load, "checksum mismatch"},
         {"truncated", truncate, planner_load, "truncated"},
@@ -257,8 +283,8 @@ TEST_F(ModelFiles, EveryKindRoundTripsThroughItsLoader) {
   std::vector<std::string> names;
   for (const auto& entry : std::filesystem::directory_iterator(dir_)) names.push_back(entry.path().filename().string());
   std::sort(names.begin(), names.end());
-  EXPECT_EQ(names, (std::vector<std::string>{"body_model.yml", "collision_features.yml", "jacobian.yml",
-                                             "noise_features.yml", "planner.yml"}))
+  EXPECT_EQ(names, (std::vector<std::string>{"body_model.yml", "collision_features.yml", "contact_geometry.yml",
+                                             "jacobian.yml", "noise_features.yml", "planner.yml"}))
       << "no temporary file left behind";
 }
 
@@ -329,5 +355,5 @@ TEST_F(ModelFiles, ASaveThatFailsBeforeItsRenameThrowsLeavesTheOldFileAndNoTempo
   }
   std::vector<std::string> names;
   for (const auto& entry : std::filesystem::directory_iterator(dir_)) names.push_back(entry.path().filename().string());
-  EXPECT_EQ(names.size(), 5u) << "a failed save removes its temporary";
+  EXPECT_EQ(names.size(), 6u) << "a failed save removes its temporary";
 }
