@@ -13,7 +13,7 @@
   <arg name="seed" default="1"/>
   <arg name="body" default="tracked" doc="the body the learners follow: tracked (body/tracked, one part of the arm) or cluster (the paper's motion cluster, body)"/>
   <arg name="body_model" default="" doc="a saved models/body_model.yml: the tracker starts from it, so body_acquisition may be skipped"/>
-  <arg name="models_dir" default="" doc="the models/ folder of an earlier run: every learner starts from its saved model there (noise_features, body_model, jacobian, collision_features, planner .yml), so the phases that made them may be skipped (phases:=); a missing file is reported by its learner"/>
+  <arg name="models_dir" default="" doc="the models/ folder of an earlier run: every learner starts from its saved model there (noise_features, body_model, jacobian, collision_features, contact_geometry, planner .yml), so the phases that made them may be skipped (phases:=); a missing file is reported by its learner"/>
   <arg name="compare" default="" doc="comma-separated results dirs of other runs (e.g. another noise level) shown beside this one in report.md"/>
   <arg name="noise" default="" doc="camera noise stddev [grey levels] over the scene's simulation/pixel_noise_stddev; empty: the scene's"/>
   <arg name="stop_at_contact" default="" doc="true: a blocked command stops the arm at its last free sub-step, as a real arm stops at a contact; false: it leaves the arm where it was (what every experiment ran with before this argument); empty: the scene's simulation/stop_at_contact (true in every scene of config/scenes)"/>
