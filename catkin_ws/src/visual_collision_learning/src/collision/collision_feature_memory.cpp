@@ -176,23 +176,15 @@ CollisionFeatureMemory CollisionFeatureMemory::load(const std::string& path, con
   const TextFileErrorFactory errors = textFileErrorOf<CollisionMemoryFileError>(path);
   const std::string bytes = readTextModelFile(path, errors);
   TextFileLines lines(bytes, errors);
-  // "key: <integer>" on the next line.
-  auto keyInteger = [&](const char* key) {
-    TextLineReader r = lines.reader(lines.take(std::string("the '") + key + "' line"));
-    r.expect(key);
-    const long long v = r.number<long long>();
-    r.end();
-    return v;
-  };
 
   lines.takeFormatLine("collision feature", kCollisionFeatureFormat);
-  lines.checkVersion(keyInteger("version: "), kCollisionFeatureFormatVersion);
-  const long long width = keyInteger("descriptor_size: ");
+  lines.checkVersion(lines.takeKeyInteger("version: "), kCollisionFeatureFormatVersion);
+  const long long width = lines.takeKeyInteger("descriptor_size: ");
   if (width != vision::kDescriptorSize) {
     throw CollisionMemoryFileError(
         path, "descriptor size " + std::to_string(width) + ", expected " + std::to_string(vision::kDescriptorSize));
   }
-  const long long count = keyInteger("count: ");
+  const long long count = lines.takeKeyInteger("count: ");
   if (count < 0) throw CollisionMemoryFileError(path, "negative count " + std::to_string(count));
   {
     TextLineReader r = lines.reader(lines.take("the 'entries:' line"));
@@ -232,12 +224,9 @@ CollisionFeatureMemory CollisionFeatureMemory::load(const std::string& path, con
     f.dq = pair(r);
     r.expect(", body: ");
     f.body_px = pair(r);
-    r.expect(", d: [");
-    for (int c = 0; c < vision::kDescriptorSize; ++c) {
-      if (c > 0) r.expect(", ");
-      f.descriptor[static_cast<std::size_t>(c)] = r.number<float>();
-    }
-    r.expect("]}");
+    r.expect(", d: ");
+    r.numberList(f.descriptor.data(), f.descriptor.size());
+    r.expect("}");
     r.end();
     memory.entries_.push_back(f);
   }

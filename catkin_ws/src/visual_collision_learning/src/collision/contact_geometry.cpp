@@ -295,13 +295,6 @@ ContactGeometry ContactGeometry::load(const std::string& path) {
   const TextFileErrorFactory errors = textFileErrorOf<ContactGeometryFileError>(path);
   const std::string bytes = readTextModelFile(path, errors);
   TextFileLines lines(bytes, errors);
-  auto keyInteger = [&](const char* key) {
-    TextLineReader r = lines.reader(lines.take(std::string("the '") + key + "' line"));
-    r.expect(key);
-    const long long v = r.number<long long>();
-    r.end();
-    return v;
-  };
   // "count" entry lines, each read by entry().
   auto entries = [&](const char* list, long long count, const auto& entry) {
     {
@@ -327,14 +320,14 @@ ContactGeometry ContactGeometry::load(const std::string& path) {
   };
 
   lines.takeFormatLine("contact geometry", kContactGeometryFormat);
-  lines.checkVersion(keyInteger("version: "), kContactGeometryFormatVersion);
-  const long long width = keyInteger("descriptor_size: ");
+  lines.checkVersion(lines.takeKeyInteger("version: "), kContactGeometryFormatVersion);
+  const long long width = lines.takeKeyInteger("descriptor_size: ");
   if (width != vision::kDescriptorSize) {
     throw ContactGeometryFileError(path, "descriptor size " + std::to_string(width) + ", expected " +
                                              std::to_string(vision::kDescriptorSize));
   }
   ContactGeometry g;
-  const long long frames = keyInteger("learning_frames: ");
+  const long long frames = lines.takeKeyInteger("learning_frames: ");
   if (frames < 0 || frames > std::numeric_limits<int>::max()) {
     throw ContactGeometryFileError(path, "learning_frames " + std::to_string(frames) + " is out of range");
   }
@@ -354,7 +347,7 @@ ContactGeometry ContactGeometry::load(const std::string& path) {
       throw ContactGeometryFileError(path, "the table offset must be > 0 (the camera above the table)");
     }
   }
-  const long long n_obstacle = keyInteger("obstacle_count: ");
+  const long long n_obstacle = lines.takeKeyInteger("obstacle_count: ");
   if (n_obstacle < 3) {
     throw ContactGeometryFileError(path, "obstacle_count " + std::to_string(n_obstacle) + ": a pose needs 3 or more");
   }
@@ -368,15 +361,11 @@ ContactGeometry ContactGeometry::load(const std::string& path) {
     f.pixel.y() = r.number<double>();
     r.expect(", size: ");
     f.size = r.number<float>();
-    r.expect(", d: [");
-    for (int c = 0; c < vision::kDescriptorSize; ++c) {
-      if (c > 0) r.expect(", ");
-      f.descriptor[static_cast<std::size_t>(c)] = r.number<float>();
-    }
-    r.expect("]");
+    r.expect(", d: ");
+    r.numberList(f.descriptor.data(), f.descriptor.size());
     g.obstacle.push_back(f);
   });
-  const long long n_locus = keyInteger("locus_count: ");
+  const long long n_locus = lines.takeKeyInteger("locus_count: ");
   if (n_locus < 1) throw ContactGeometryFileError(path, "locus_count " + std::to_string(n_locus) + ": no contact posture");
   if (n_locus > static_cast<long long>(kMaxLocus)) {
     throw ContactGeometryFileError(path, "locus_count " + std::to_string(n_locus) + ", more than the " +

@@ -59,6 +59,23 @@ void appendNumberList(std::string& out, const float* v, std::size_t n) {
   out += ']';
 }
 
+void TextLineReader::numberList(float* out, std::size_t n) {
+  expect("[");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0) expect(", ");
+    out[i] = number<float>();
+  }
+  expect("]");
+}
+
+long long TextFileLines::takeKeyInteger(const char* key) {
+  TextLineReader r = reader(take(std::string("the '") + key + "' line"));
+  r.expect(key);
+  const long long v = r.number<long long>();
+  r.end();
+  return v;
+}
+
 void appendChecksumLine(std::string& out) {
   out += kChecksumLinePrefix + toHex64(fnv1a64(out.data(), out.size())) + "\n";
 }

@@ -313,15 +313,9 @@ BodyModel BodyModel::load(const std::string& path, const BodyLocalizationParams&
     r.expect(key);
     return r;
   };
-  auto keyInteger = [&](const char* key) {
-    TextLineReader r = keyLine(key);
-    const long long v = r.number<long long>();
-    r.end();
-    return v;
-  };
   lines.takeFormatLine("body model", kBodyModelFormat);
-  lines.checkVersion(keyInteger("version: "), kBodyModelFormatVersion);
-  const long long width = keyInteger("descriptor_size: ");
+  lines.checkVersion(lines.takeKeyInteger("version: "), kBodyModelFormatVersion);
+  const long long width = lines.takeKeyInteger("descriptor_size: ");
   if (width != kDescriptorSize) {
     throw BodyModelFileError(path, "descriptor size " + std::to_string(width) + ", expected " + std::to_string(kDescriptorSize));
   }
@@ -355,7 +349,7 @@ BodyModel BodyModel::load(const std::string& path, const BodyLocalizationParams&
     if (!(typical >= 1)) r.fail("typical_inliers must be >= 1");
     r.end();
   }
-  const long long count = keyInteger("count: ");
+  const long long count = lines.takeKeyInteger("count: ");
   if (count < 1) throw BodyModelFileError(path, "count " + std::to_string(count) + ": a body model has at least one entry");
   {
     TextLineReader r = lines.reader(lines.take("the 'entries:' line"));

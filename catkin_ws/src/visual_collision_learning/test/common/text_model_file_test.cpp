@@ -263,3 +263,27 @@ TEST(TextModelFile, AModelFileMakesItsMissingFolderAndIsWrittenWhole) {
   }
   std::filesystem::remove_all(dir);
 }
+
+TEST(TextModelFile, ANumberListAndAKeyIntegerReadBackWhatWasWritten) {
+  std::string line = "d: ";
+  const float v[3] = {0.5f, -2.0f, 1e-3f};
+  visual_collision_learning::appendNumberList(line, v, 3);
+  const auto errors = [](const std::string& problem) {
+    return std::make_exception_ptr(std::runtime_error(problem));
+  };
+  visual_collision_learning::TextLineReader r(line, 1, errors);
+  r.expect("d: ");
+  float back[3];
+  r.numberList(back, 3);
+  r.end();
+  EXPECT_EQ(back[0], v[0]);
+  EXPECT_EQ(back[2], v[2]);
+  visual_collision_learning::TextLineReader short_list(line, 1, errors);
+  short_list.expect("d: ");
+  float four[4];
+  EXPECT_THROW(short_list.numberList(four, 4), std::runtime_error);  // "expected ', '"
+  const std::string bytes = "count: 12\ncount: x\n";
+  visual_collision_learning::TextFileLines lines(bytes, errors);
+  EXPECT_EQ(lines.takeKeyInteger("count: "), 12);
+  EXPECT_THROW(lines.takeKeyInteger("count: "), std::runtime_error);
+}

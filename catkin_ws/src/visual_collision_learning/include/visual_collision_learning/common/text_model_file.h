@@ -69,6 +69,9 @@ class TextLineReader {
   /// Whether the whole of `token` reads as a T (std::from_chars, in range); v is then that value.
   template <typename T>
   static bool parse(const std::string& token, T& v);
+  /// "[v0, v1, ...]" of exactly n floats into out (the line appendNumberList writes); fails as number() does, or
+  /// "expected ', '" / "expected ']'" when the count differs.
+  void numberList(float* out, std::size_t n);
   /// Fails "unexpected text after the value" unless the whole line has been read.
   void end();
 
@@ -121,6 +124,8 @@ class TextFileLines {
   /// not 'checksum_fnv1a64: <16 hex digits>'", "trailing data after the checksum line (line <n>)" or "checksum
   /// mismatch (stored <s>, computed <c>): the file was edited or is corrupt" (or as take() when it is missing).
   void takeChecksumLine();
+  /// The next line, "<key><integer>" and nothing else (key with its ": "), e.g. takeKeyInteger("count: ").
+  long long takeKeyInteger(const char* key);
 
   /// A reader of `line` numbered lineNumber() that throws through this file's error factory.
   TextLineReader reader(const std::string& line, TextLineReader::Quote quote = TextLineReader::Quote::kNone) const {
